@@ -1,0 +1,33 @@
+// skilltrainer-cli: the learning core, the devices and the headless UI from a terminal.
+#include <cstdio>
+#include <exception>
+
+#include "app/cli/commands.h"
+#include "core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Haptic Skill Trainer command line: learn, reproduce and score hand-movement skills"};
+  app.set_version_flag("--version", "skilltrainer-cli 0.1.0");
+  app.require_subcommand(0, 1);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return hst::cli::kExitUsage;
+  } catch (const hst::core::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return hst::cli::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return hst::cli::kExitFailure;
+  }
+  if (argc == 1) std::puts(app.help().c_str());
+  return hst::cli::kExitOk;
+}
