@@ -2,7 +2,6 @@
 # 1 kHz servo loop. Uses hst_core.
 file(GLOB hst_devices_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(hst_devices_sources)
-  pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
   add_library(hst_devices STATIC ${hst_devices_sources})
   target_include_directories(hst_devices PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(hst_devices PUBLIC hst_core PRIVATE PkgConfig::LIBUSB)
