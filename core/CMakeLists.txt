@@ -7,3 +7,11 @@ add_library(hst_core STATIC ${hst_core_sources})
 target_include_directories(hst_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hst_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 hst_target_defaults(hst_core)
+
+# the mixture pass (EM's inner loop) is compiled once per instruction set and chosen at run time
+# (core/mixture_pass.cpp), so one binary is fast on new CPUs and still runs on old ones;
+# -ffp-contract=fast lets those files use fused multiply-adds
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(mixture_pass_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=fast")
+  set_source_files_properties(mixture_pass_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma;-ffp-contract=fast")
+endif()
