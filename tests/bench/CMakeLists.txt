@@ -11,3 +11,10 @@ foreach(source ${bench_sources})
   endif()
   hst_target_defaults(${name})
 endforeach()
+
+# em_compare: not a benchmark program; the project's side of compare_sklearn.py (reads a data
+# CSV and an initial mixture, runs EM, prints JSON)
+add_executable(em_compare em_compare.cpp)
+target_include_directories(em_compare PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(em_compare PRIVATE hst_core nlohmann_json::nlohmann_json)
+hst_target_defaults(em_compare)
