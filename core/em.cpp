@@ -189,6 +189,13 @@ void CheckFitInput(const Eigen::Ref<const Eigen::MatrixXd>& data, const EmOption
       throw InputError("the initial mixture has " + std::to_string(o.initial.K()) + " components, " +
                        std::to_string(o.components) + " were asked for");
   }
+  if (o.init == EmInit::kLabels) {
+    if (o.initial_labels.size() != n)
+      throw InputError("the initial labels number " + std::to_string(o.initial_labels.size()) + ", the data has " +
+                       std::to_string(n) + " points");
+    if (o.initial_labels.minCoeff() < 0 || o.initial_labels.maxCoeff() >= o.components)
+      throw InputError("initial labels must lie in 0.." + std::to_string(o.components - 1));
+  }
   if (o.reg == 0.0) {
     // without regularisation a singular data covariance makes every covariance singular
     const Eigen::MatrixXd cov = DataCovariance(data);
@@ -210,6 +217,8 @@ GaussianMixture InitialMixture(const Eigen::Ref<const Eigen::MatrixXd>& data, co
       const Eigen::VectorXi labels = EqualTimeBinLabels(data, o.components);
       return MixtureFromLabels(data, labels, o.components, o.reg, Eigen::MatrixXd());
     }
+    case EmInit::kLabels:
+      return MixtureFromLabels(data, o.initial_labels, o.components, o.reg, Eigen::MatrixXd());
     case EmInit::kKMeans: break;
   }
   KMeansOptions km;

@@ -25,6 +25,7 @@ enum class EmInit {
   kKMeans,    // k-means++ seeding from `seed`, Lloyd iterations, then one-hot responsibilities
   kTimeBins,  // K equal bins of column 0 (the input, e.g. time), then one-hot responsibilities
   kGiven,     // start from `initial` (weights, means, covariances), e.g. another tool's start
+  kLabels,    // start from one-hot responsibilities of `initial_labels` (e.g. incremental k-means)
 };
 
 // clang-format off
@@ -32,6 +33,7 @@ struct EmOptions {
   int components = 1;                // K
   EmInit init = EmInit::kKMeans;
   GaussianMixture initial;           // the start when init == kGiven (K and D must match)
+  Eigen::VectorXi initial_labels;    // the start when init == kLabels, values 0..K-1       (N)
   std::uint64_t seed = 0;            // k-means++ seed (kKMeans)
   int kmeans_restarts = 1;           // k-means seedings tried, the lowest inertia is used
   double reg = 1e-6;                 // added to every covariance diagonal at each M-step, >= 0

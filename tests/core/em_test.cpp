@@ -238,6 +238,25 @@ TEST(Em, TimeBinStartFollowsTheInputColumn) {
   EXPECT_NEAR(r.model.weights(1), 1.0 / 3.0, 1e-12);
 }
 
+TEST(Em, LabelStartUsesTheGivenGroups) {
+  const Eigen::MatrixXd x = ThreeClusters(6);
+  Eigen::VectorXi labels(300);
+  for (int i = 0; i < 300; ++i) labels(i) = i / 100;
+  EmOptions o;
+  o.components = 3;
+  o.init = EmInit::kLabels;
+  o.initial_labels = labels;
+  o.max_iter = 0;
+  const EmResult r = FitGaussianMixture(x, o);
+  const GaussianMixture expected = MixtureFromLabels(x, labels, 3, o.reg, Eigen::MatrixXd());
+  EXPECT_LT((r.model.means - expected.means).norm(), 1e-14);
+  EXPECT_NEAR(r.model.means(1, 0), x.middleRows(100, 100).col(0).mean(), 1e-12);
+  o.initial_labels(5) = 3;
+  EXPECT_THROW(FitGaussianMixture(x, o), InputError);
+  o.initial_labels = labels.head(10);
+  EXPECT_THROW(FitGaussianMixture(x, o), InputError);
+}
+
 // ---- degenerate data: never NaN, a regularised answer, a restart, or a clear error ----
 
 TEST(EmDegenerate, AConstantChannelIsRegularised) {
