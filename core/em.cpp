@@ -47,8 +47,8 @@ class AlignedDoubles {
   std::size_t offset_ = 0;
 };
 
-// the data in the pass's layout: channel-major, padded to whole vectors with copies of the last
-// point (finite values) that the mask excludes
+// the data in the pass's tiled layout, padded to whole vectors with copies of the last point
+// (finite values) that the mask excludes
 struct PassData {
   int n = 0;
   int d = 0;
@@ -59,12 +59,11 @@ struct PassData {
   explicit PassData(const Eigen::Ref<const Eigen::MatrixXd>& data)
       : n(static_cast<int>(data.rows())), d(static_cast<int>(data.cols())) {
     padded = (n + kMixturePassMaxLanes - 1) / kMixturePassMaxLanes * kMixturePassMaxLanes;
-    values.Resize(static_cast<std::size_t>(d) * padded);
+    const int tiles = (padded + kMixturePassTile - 1) / kMixturePassTile;
+    values.Resize(MixturePassOffset(d, tiles * kMixturePassTile, 0));
     mask.Resize(padded);
-    for (int i = 0; i < d; ++i) {
-      double* channel = values.data() + static_cast<std::size_t>(i) * padded;
-      for (int p = 0; p < padded; ++p) channel[p] = data(p < n ? p : n - 1, i);
-    }
+    for (int i = 0; i < d; ++i)
+      for (int p = 0; p < padded; ++p) values.data()[MixturePassOffset(d, p, i)] = data(p < n ? p : n - 1, i);
     for (int p = 0; p < padded; ++p) mask.data()[p] = p < n ? 1.0 : 0.0;
   }
 };
@@ -133,7 +132,6 @@ double RunPass(const PassData& x, const PassParameters& p, const double* shifts,
   in.dim = x.d;
   in.components = p.k;
   in.points = x.padded;
-  in.stride = x.padded;
   in.data = x.values.data();
   in.mask = x.mask.data();
   in.log_const = p.log_const.data();

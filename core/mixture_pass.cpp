@@ -45,8 +45,8 @@ std::size_t MixturePassScratchSize(int dim, int components) {
   const std::size_t d = static_cast<std::size_t>(dim);
   const std::size_t k = static_cast<std::size_t>(components);
   const std::size_t tile = kMixturePassTile;
-  const std::size_t vectors = 1 + k * (1 + d + d * d) + d;
-  return k * tile + 2 * d * tile + vectors * kMixturePassMaxLanes;
+  const std::size_t vectors = 1 + k * (1 + d + d * d) + 2 * d;
+  return k * tile + vectors * kMixturePassMaxLanes;
 }
 
 MixturePassFn MixturePassFor(MixturePassIsa isa) {

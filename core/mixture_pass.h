@@ -14,7 +14,7 @@
 namespace hst::core {
 
 // points per tile: the tile's buffers stay in the L1 cache
-inline constexpr int kMixturePassTile = 128;
+inline constexpr int kMixturePassTile = 256;
 // widest vector the pass uses (doubles); padded point counts are multiples of it
 inline constexpr int kMixturePassMaxLanes = 8;
 
@@ -23,8 +23,7 @@ struct MixturePassInput {
   int dim = 0;                        // D
   int components = 0;                 // K
   int points = 0;                     // padded point count, a multiple of kMixturePassMaxLanes
-  int stride = 0;                     // distance between channels in `data`, >= points
-  const double* data = nullptr;       // channel-major: channel i of point n at data[i*stride + n]
+  const double* data = nullptr;       // tiled: channel i of point n at MixturePassOffset(D, n, i)
   const double* mask = nullptr;       // 1 for a real point, 0 for padding                 (points)
   const double* log_const = nullptr;  // log w_k - (D log 2pi + log|Sigma_k|)/2             (K)
   const double* means = nullptr;      // mu_k, row-major                                     (K x D)
@@ -45,6 +44,13 @@ struct MixturePassOutput {
   double* scratch = nullptr;          // MixturePassScratchSize(D, K) doubles, 64-byte aligned
 };
 // clang-format on
+
+// where the pass reads channel i of point n: tiles of kMixturePassTile points, channel-major
+// inside a tile; the buffer holds MixturePassOffset(D, points rounded up to a tile, 0) doubles
+constexpr std::size_t MixturePassOffset(int dim, int point, int channel) {
+  const std::size_t tile = static_cast<std::size_t>(point / kMixturePassTile);
+  return (tile * dim + channel) * kMixturePassTile + point % kMixturePassTile;
+}
 
 using MixturePassFn = void (*)(const MixturePassInput&, MixturePassOutput&);
 

@@ -6,8 +6,9 @@
 // instructions could be the copy the linker keeps for the whole program, and a CPU without
 // those instructions would then crash far away from here. Only builtins and plain loops.
 //
-// Layout: points are vectorised kLanes at a time (channel-major data keeps each channel
-// contiguous), and the tile of kMixturePassTile points keeps every buffer in L1.
+// Layout: points are vectorised kLanes at a time; the data comes in tiles of kMixturePassTile
+// points, each channel contiguous within its tile (a compile-time stride: one base register
+// addresses every channel), and a tile's buffers stay in L1.
 // No include guard on purpose (one inclusion per instruction-set namespace).
 
 // may_alias: the accumulators live in scratch memory handed over as double*
@@ -89,57 +90,82 @@ inline Vd LogPositive(Vd x) {
   return ed * 6.93147180369123816490e-01 + (ed * 1.90821492927058770002e-10 + log_m);
 }
 
-// squared Mahalanobis distance of kLanes points: z = L^-1 (x - mu) by a right-looking forward
-// substitution (after z_j is known, every later row is updated independently: short dependency
-// chains), |z|^2 accumulated on the way; s holds d vectors of workspace
-template <int kD>
-inline Vd BlockMahalanobis(const double* x, int stride, int dim, const double* mu, const double* lower,
-                           const double* inv_diag, Vd* s) {
+// squared Mahalanobis distances of kBlocks x kLanes points (kBlocks vectors at x, x + kLanes,
+// ...): z = L^-1 (x - mu) by a right-looking forward substitution (after z_j is known, every
+// later row is updated independently: short dependency chains), |z|^2 accumulated on the way;
+// two blocks side by side give the out-of-order core two independent chains to interleave.
+// s holds kBlocks x d vectors of workspace.
+template <int kD, int kBlocks>
+inline void BlockMahalanobis(const double* x, int dim, const double* mu, const double* lower,
+                             const double* inv_diag, Vd* s, Vd* maha) {
   const int d = kD > 0 ? kD : dim;
 #pragma GCC unroll 16
-  for (int i = 0; i < d; ++i) s[i] = Load(x + i * stride) - mu[i];
-  Vd maha = Splat(0.0);
+  for (int i = 0; i < d; ++i)
+    for (int q = 0; q < kBlocks; ++q) s[q * d + i] = Load(x + i * kTile + q * kLanes) - mu[i];
+  for (int q = 0; q < kBlocks; ++q) maha[q] = Splat(0.0);
 #pragma GCC unroll 16
   for (int j = 0; j < d; ++j) {
-    const Vd z = s[j] * inv_diag[j];
-    maha += z * z;
+    Vd z[kBlocks];
+    for (int q = 0; q < kBlocks; ++q) {
+      z[q] = s[q * d + j] * inv_diag[j];
+      maha[q] += z[q] * z[q];
+    }
 #pragma GCC unroll 16
-    for (int i = j + 1; i < d; ++i) s[i] -= lower[i * d + j] * z;
-  }
-  return maha;
-}
-
-// sum_b w_r(b) s_c(b) for kRows consecutive rows r of w and kCols consecutive columns c of s,
-// added to acc[r * row_stride + c]: a register block of up to 2 x 4 independent accumulators
-// (enough products in flight to hide the multiply-add latency, 6 loads per 8 products)
-template <int kRows, int kCols>
-inline void AccumulateBlock(const double* w, const double* s, int nb, Vd* acc, int row_stride) {
-  Vd a[kRows][kCols];
-  for (int r = 0; r < kRows; ++r)
-    for (int c = 0; c < kCols; ++c) a[r][c] = Splat(0.0);
-  for (int b = 0; b < nb; b += kLanes) {
-    Vd wb[kRows];
-    for (int r = 0; r < kRows; ++r) wb[r] = Load(w + r * kTile + b);
-    for (int c = 0; c < kCols; ++c) {
-      const Vd sb = Load(s + c * kTile + b);
-      for (int r = 0; r < kRows; ++r) a[r][c] += wb[r] * sb;
+    for (int i = j + 1; i < d; ++i) {
+      const double l = lower[i * d + j];
+      for (int q = 0; q < kBlocks; ++q) s[q * d + i] -= l * z[q];
     }
   }
-  for (int r = 0; r < kRows; ++r)
-    for (int c = 0; c < kCols; ++c) acc[r * row_stride + c] += a[r][c];
 }
 
-// columns 0..cols-1 of kRows rows starting at row i, four columns at a time
+// second moments sum_b w_r(b) s_c(b) of kRows rows from row i and kCols columns from column j,
+// with s = x - shift and w = r s formed on the fly from the tile (no buffers to write and read
+// back), added to second[r * d + c]; a register block of up to 2 x 4 independent accumulators
+// keeps enough multiply-adds in flight to hide their latency. The first block of a row block
+// (kFirst) also sums w, the first moments.
+template <int kRows, int kCols, bool kFirst>
+inline void MomentBlock(const double* x, const double* r, const double* shift, int nb, int i, int j,
+                        int d, Vd* second, Vd* first) {
+  Vd a[kRows][kCols];
+  Vd f[kRows];
+  for (int q = 0; q < kRows; ++q) {
+    f[q] = Splat(0.0);
+    for (int c = 0; c < kCols; ++c) a[q][c] = Splat(0.0);
+  }
+  for (int b = 0; b < nb; b += kLanes) {
+    const Vd rb = Load(r + b);
+    Vd w[kRows];
+    for (int q = 0; q < kRows; ++q) {
+      w[q] = rb * (Load(x + (i + q) * kTile + b) - shift[i + q]);
+      if (kFirst) f[q] += w[q];
+    }
+    for (int c = 0; c < kCols; ++c) {
+      const Vd sb = Load(x + (j + c) * kTile + b) - shift[j + c];
+      for (int q = 0; q < kRows; ++q) a[q][c] += w[q] * sb;
+    }
+  }
+  for (int q = 0; q < kRows; ++q) {
+    if (kFirst) first[i + q] += f[q];
+    for (int c = 0; c < kCols; ++c) second[(i + q) * d + j + c] += a[q][c];
+  }
+}
+
+// columns 0..cols-1 of kRows rows from row i, four columns at a time
 template <int kRows>
-inline void AccumulateRows(const double* wbuf, const double* sbuf, int nb, Vd* second, int d, int i, int cols) {
-  const double* w = wbuf + i * kTile;
-  Vd* acc = second + i * d;
-  int j = 0;
-  for (; j + 4 <= cols; j += 4) AccumulateBlock<kRows, 4>(w, sbuf + j * kTile, nb, acc + j, d);
+inline void MomentRows(const double* x, const double* r, const double* shift, int nb, int i, int cols,
+                       int d, Vd* second, Vd* first) {
+  switch (cols < 4 ? cols : 4) {
+    case 1: MomentBlock<kRows, 1, true>(x, r, shift, nb, i, 0, d, second, first); break;
+    case 2: MomentBlock<kRows, 2, true>(x, r, shift, nb, i, 0, d, second, first); break;
+    case 3: MomentBlock<kRows, 3, true>(x, r, shift, nb, i, 0, d, second, first); break;
+    default: MomentBlock<kRows, 4, true>(x, r, shift, nb, i, 0, d, second, first); break;
+  }
+  int j = 4;
+  for (; j + 4 <= cols; j += 4) MomentBlock<kRows, 4, false>(x, r, shift, nb, i, j, d, second, first);
   switch (cols - j) {
-    case 3: AccumulateBlock<kRows, 3>(w, sbuf + j * kTile, nb, acc + j, d); break;
-    case 2: AccumulateBlock<kRows, 2>(w, sbuf + j * kTile, nb, acc + j, d); break;
-    case 1: AccumulateBlock<kRows, 1>(w, sbuf + j * kTile, nb, acc + j, d); break;
+    case 3: MomentBlock<kRows, 3, false>(x, r, shift, nb, i, j, d, second, first); break;
+    case 2: MomentBlock<kRows, 2, false>(x, r, shift, nb, i, j, d, second, first); break;
+    case 1: MomentBlock<kRows, 1, false>(x, r, shift, nb, i, j, d, second, first); break;
     default: break;
   }
 }
@@ -150,12 +176,10 @@ void Pass(const MixturePassInput& in, MixturePassOutput& out) {
   const int nk = in.components;
   const bool moments = in.shifts != nullptr;
 
-  // scratch: log-densities then responsibilities of a tile, the centred and the weighted tile,
-  // vector accumulators, the workspace of the dynamic-dimension solve
+  // scratch: log-densities then responsibilities of a tile, vector accumulators, the
+  // workspace of the dynamic-dimension solve
   double* const lp = out.scratch;
-  double* const sbuf = lp + nk * kTile;
-  double* const wbuf = sbuf + d * kTile;
-  Vd* const acc_ll = reinterpret_cast<Vd*>(wbuf + d * kTile);
+  Vd* const acc_ll = reinterpret_cast<Vd*>(lp + nk * kTile);
   Vd* const acc_r = acc_ll + 1;
   Vd* const acc_first = acc_r + nk;
   Vd* const acc_second = acc_first + nk * d;
@@ -164,12 +188,12 @@ void Pass(const MixturePassInput& in, MixturePassOutput& out) {
   if (moments)
     for (int a = 0; a < nk * (1 + d + d * d); ++a) acc_r[a] = Splat(0.0);
 
-  Vd local[kD > 0 ? kD : 1];
+  Vd local[kD > 0 ? 2 * kD : 1];
   Vd* const work = kD > 0 ? local : dyn;
 
   for (int t0 = 0; t0 < in.points; t0 += kTile) {
     const int nb = in.points - t0 < kTile ? in.points - t0 : kTile;
-    const double* const x = in.data + t0;
+    const double* const x = in.data + static_cast<long>(t0) * d;  // the tile: channel i at x + i * kTile
 
     // log w_k + log N(x | k) for every component
     for (int k = 0; k < nk; ++k) {
@@ -178,8 +202,17 @@ void Pass(const MixturePassInput& in, MixturePassOutput& out) {
       const double* inv = in.inv_diag + k * d;
       const double c = in.log_const[k];
       double* lpk = lp + k * kTile;
-      for (int b = 0; b < nb; b += kLanes)
-        Store(lpk + b, c - 0.5 * BlockMahalanobis<kD>(x + b, in.stride, d, mu, lower, inv, work));
+      Vd maha[2];
+      int b = 0;
+      for (; b + 2 * kLanes <= nb; b += 2 * kLanes) {
+        BlockMahalanobis<kD, 2>(x + b, d, mu, lower, inv, work, maha);
+        Store(lpk + b, c - 0.5 * maha[0]);
+        Store(lpk + b + kLanes, c - 0.5 * maha[1]);
+      }
+      if (b < nb) {
+        BlockMahalanobis<kD, 1>(x + b, d, mu, lower, inv, work, maha);
+        Store(lpk + b, c - 0.5 * maha[0]);
+      }
     }
 
     // log-sum-exp per point; the exponentials become the responsibilities in place
@@ -205,28 +238,19 @@ void Pass(const MixturePassInput& in, MixturePassOutput& out) {
     }
     if (!moments) continue;
 
-    // responsibility-weighted moments about the shift: sum r, sum r s, sum r s s^T
+    // responsibility-weighted moments about the shift: sum r, sum r s, sum r s s^T (the lower
+    // triangle by pairs of rows; the pair's upper corner element comes along unused)
     for (int k = 0; k < nk; ++k) {
       const double* shift = in.shifts + k * d;
       const double* rk = lp + k * kTile;
-      Vd* first = acc_first + k * d;
-      for (int b = 0; b < nb; b += kLanes) {
-        const Vd r = Load(rk + b);
-        acc_r[k] += r;
-#pragma GCC unroll 16
-        for (int i = 0; i < d; ++i) {
-          const Vd s = Load(x + i * in.stride + b) - shift[i];
-          const Vd w = r * s;
-          Store(sbuf + i * kTile + b, s);
-          Store(wbuf + i * kTile + b, w);
-          first[i] += w;
-        }
-      }
-      // lower triangle by pairs of rows (the pair's upper corner element comes along unused)
+      Vd sum_r = Splat(0.0);
+      for (int b = 0; b < nb; b += kLanes) sum_r += Load(rk + b);
+      acc_r[k] += sum_r;
       Vd* second = acc_second + k * d * d;
+      Vd* first = acc_first + k * d;
       int i = 0;
-      for (; i + 1 < d; i += 2) AccumulateRows<2>(wbuf, sbuf, nb, second, d, i, i + 2);
-      if (i < d) AccumulateRows<1>(wbuf, sbuf, nb, second, d, i, i + 1);
+      for (; i + 1 < d; i += 2) MomentRows<2>(x, rk, shift, nb, i, i + 2, d, second, first);
+      if (i < d) MomentRows<1>(x, rk, shift, nb, i, i + 1, d, second, first);
     }
   }
 

@@ -36,7 +36,7 @@ TEST_P(MixturePassTest, MatchesDirectEvaluation) {
   const MixturePassFn pass = MixturePassFor(GetParam());
   if (pass == nullptr) GTEST_SKIP() << "this CPU or build lacks " << MixturePassIsaName(GetParam());
 
-  for (const Case& c : {Case{1, 2, 5}, Case{3, 1, 37}, Case{4, 7, 200}, Case{9, 5, 301}, Case{12, 3, 130}}) {
+  for (const Case& c : {Case{1, 2, 5}, Case{3, 1, 37}, Case{4, 7, 200}, Case{9, 5, 601}, Case{12, 3, 130}}) {
     SCOPED_TRACE(::testing::Message() << "D=" << c.d << " K=" << c.k << " N=" << c.n);
     std::mt19937_64 rng(c.d * 100 + c.k);
     std::normal_distribution<double> g;
@@ -64,9 +64,10 @@ TEST_P(MixturePassTest, MatchesDirectEvaluation) {
     for (int p = 0; p < c.n; ++p)
       for (int i = 0; i < c.d; ++i) x(i, p) = 2.0 * g(rng);
 
-    std::vector<double> data(c.d * padded), mask(padded);
+    const int tiles = (padded + kMixturePassTile - 1) / kMixturePassTile;
+    std::vector<double> data(MixturePassOffset(c.d, tiles * kMixturePassTile, 0)), mask(padded);
     for (int i = 0; i < c.d; ++i)
-      for (int p = 0; p < padded; ++p) data[i * padded + p] = x(i, p < c.n ? p : c.n - 1);
+      for (int p = 0; p < padded; ++p) data[MixturePassOffset(c.d, p, i)] = x(i, p < c.n ? p : c.n - 1);
     for (int p = 0; p < padded; ++p) mask[p] = p < c.n ? 1.0 : 0.0;
 
     std::vector<double> scratch_storage(MixturePassScratchSize(c.d, c.k) + 8);
@@ -78,7 +79,6 @@ TEST_P(MixturePassTest, MatchesDirectEvaluation) {
     in.dim = c.d;
     in.components = c.k;
     in.points = padded;
-    in.stride = padded;
     in.data = data.data();
     in.mask = mask.data();
     in.log_const = log_const.data();
