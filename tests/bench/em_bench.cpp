@@ -14,7 +14,7 @@
 #include <benchmark/benchmark.h>
 #include <immintrin.h>
 
-#include <chrono>
+#include <ctime>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -123,6 +123,13 @@ double RunPeak(MixturePassIsa isa, long rounds) {
   return 0.0;
 }
 
+// this thread's CPU time, the clock Google Benchmark's rates use
+double ThreadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 // multiply-adds per second, best of a few short runs
 double PeakMultiplyAddsPerSecond(MixturePassIsa isa) {
   static double cached[3] = {0.0, 0.0, 0.0};
@@ -130,10 +137,9 @@ double PeakMultiplyAddsPerSecond(MixturePassIsa isa) {
   if (best > 0.0) return best;
   const long rounds = 20'000'000;
   for (int r = 0; r < 5; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = ThreadSeconds();
     benchmark::DoNotOptimize(RunPeak(isa, rounds));
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    best = std::max(best, static_cast<double>(rounds) * kChains * Lanes(isa) / s);
+    best = std::max(best, static_cast<double>(rounds) * kChains * Lanes(isa) / (ThreadSeconds() - t0));
   }
   return best;
 }
