@@ -8,12 +8,17 @@
 
 #include <cmath>
 #include <numbers>
+#include <ostream>
 #include <random>
 #include <vector>
 
 #include "core/gaussian.h"
 
 namespace hst::core {
+
+// test names and failure messages say "avx2", not a byte dump (found by argument-dependent lookup)
+void PrintTo(MixturePassIsa isa, std::ostream* os) { *os << MixturePassIsaName(isa); }
+
 namespace {
 
 struct Case {
