@@ -46,7 +46,7 @@ std::size_t MixturePassScratchSize(int dim, int components) {
   const std::size_t k = static_cast<std::size_t>(components);
   const std::size_t tile = kMixturePassTile;
   const std::size_t vectors = 1 + k * (1 + d + d * d) + 2 * d;
-  return k * tile + vectors * kMixturePassMaxLanes;
+  return (k + 2) * tile + vectors * kMixturePassMaxLanes;
 }
 
 MixturePassFn MixturePassFor(MixturePassIsa isa) {

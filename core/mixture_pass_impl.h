@@ -90,6 +90,46 @@ inline Vd LogPositive(Vd x) {
   return ed * 6.93147180369123816490e-01 + (ed * 1.90821492927058770002e-10 + log_m);
 }
 
+// kBlocks vectors of points: their largest log-density over the components (into tops), the
+// exponentials of the differences (in place, lp row k at lp + k * kTile) and their sums (sums)
+template <int kBlocks>
+inline void ExpBlocks(double* lp, int nk, double* tops, double* sums) {
+  Vd top[kBlocks], sum[kBlocks];
+  for (int q = 0; q < kBlocks; ++q) {
+    top[q] = Load(lp + q * kLanes);
+    sum[q] = Splat(0.0);
+  }
+  for (int k = 1; k < nk; ++k)
+    for (int q = 0; q < kBlocks; ++q) top[q] = Max(top[q], Load(lp + k * kTile + q * kLanes));
+  for (int k = 0; k < nk; ++k)
+    for (int q = 0; q < kBlocks; ++q) {
+      const Vd e = ExpNonPositive(Load(lp + k * kTile + q * kLanes) - top[q]);
+      Store(lp + k * kTile + q * kLanes, e);
+      sum[q] += e;
+    }
+  for (int q = 0; q < kBlocks; ++q) {
+    Store(tops + q * kLanes, top[q]);
+    Store(sums + q * kLanes, sum[q]);
+  }
+}
+
+// kBlocks vectors of points: log-likelihood top + log(sum), added to acc (masked) and written
+// to point_loglik when given; sums becomes mask / sum, the responsibilities' scale
+template <int kBlocks>
+inline void LogBlocks(const double* tops, double* sums, const double* mask, Vd* acc, double* point_loglik) {
+  Vd ll[kBlocks], m[kBlocks], sum[kBlocks];
+  for (int q = 0; q < kBlocks; ++q) {
+    sum[q] = Load(sums + q * kLanes);
+    m[q] = Load(mask + q * kLanes);
+  }
+  for (int q = 0; q < kBlocks; ++q) ll[q] = Load(tops + q * kLanes) + LogPositive(sum[q]);
+  for (int q = 0; q < kBlocks; ++q) {
+    acc[0] += ll[q] * m[q];
+    if (point_loglik) Store(point_loglik + q * kLanes, ll[q]);
+    Store(sums + q * kLanes, m[q] / sum[q]);
+  }
+}
+
 // squared Mahalanobis distances of kBlocks x kLanes points (kBlocks vectors at x, x + kLanes,
 // ...): z = L^-1 (x - mu) by a right-looking forward substitution (after z_j is known, every
 // later row is updated independently: short dependency chains), |z|^2 accumulated on the way;
@@ -170,16 +210,77 @@ inline void MomentRows(const double* x, const double* r, const double* shift, in
   }
 }
 
+// vector registers of the instruction set (AVX-512 has 32, the others 16)
+constexpr int kRegisters = kLanes >= 8 ? 32 : 16;
+
+// registers a group of rows kR0..kR1-1 of the second moments needs: the centred columns
+// 0..kR1-1, one accumulator per lower-triangle entry and per row, r and w
+constexpr int GroupRegisters(int r0, int r1) { return r1 + (r1 * (r1 + 1) - r0 * (r0 + 1)) / 2 + (r1 - r0) + 2; }
+
+// the end of the group of rows starting at r0: as many rows as fit the registers (at least one)
+constexpr int GroupEnd(int d, int r0) {
+  int r1 = r0 + 1;
+  while (r1 < d && GroupRegisters(r0, r1 + 1) <= kRegisters) ++r1;
+  return r1;
+}
+
+// rows kR0..kR1-1 of sum r s s^T (entries j <= i) and of sum r s, s = x - shift, in one sweep
+// over the tile with every sum in a register: each loaded and centred column feeds all the
+// group's products (fixed dimensions only; the loop bounds are constants and unroll)
+template <int kR0, int kR1>
+inline void MomentGroup(const double* x, const double* r, const double* shift, int nb, int d, Vd* second, Vd* first) {
+  constexpr int kAcc = (kR1 * (kR1 + 1) - kR0 * (kR0 + 1)) / 2;
+  Vd a[kAcc];
+  Vd f[kR1 - kR0];
+  for (int q = 0; q < kAcc; ++q) a[q] = Splat(0.0);
+  for (int q = 0; q < kR1 - kR0; ++q) f[q] = Splat(0.0);
+  for (int b = 0; b < nb; b += kLanes) {
+    const Vd rb = Load(r + b);
+    Vd s[kR1];
+#pragma GCC unroll 16
+    for (int j = 0; j < kR1; ++j) s[j] = Load(x + j * kTile + b) - shift[j];
+    int q = 0;
+#pragma GCC unroll 16
+    for (int i = kR0; i < kR1; ++i) {
+      const Vd w = rb * s[i];
+      f[i - kR0] += w;
+#pragma GCC unroll 16
+      for (int j = 0; j <= i; ++j) a[q++] += w * s[j];
+    }
+  }
+  int q = 0;
+  for (int i = kR0; i < kR1; ++i) {
+    first[i] += f[i - kR0];
+    for (int j = 0; j <= i; ++j) second[i * d + j] += a[q++];
+  }
+}
+
+// every row from kR0 on, group by group; rows too wide for the registers take the chunked path
+template <int kD, int kR0>
+inline void MomentGroups(const double* x, const double* r, const double* shift, int nb, Vd* second, Vd* first) {
+  if constexpr (kR0 < kD) {
+    constexpr int kR1 = GroupEnd(kD, kR0);
+    if constexpr (GroupRegisters(kR0, kR1) <= kRegisters) {
+      MomentGroup<kR0, kR1>(x, r, shift, nb, kD, second, first);
+    } else {
+      for (int i = kR0; i < kR1; ++i) MomentRows<1>(x, r, shift, nb, i, i + 1, kD, second, first);
+    }
+    MomentGroups<kD, kR1>(x, r, shift, nb, second, first);
+  }
+}
+
 template <int kD>
 void Pass(const MixturePassInput& in, MixturePassOutput& out) {
   const int d = kD > 0 ? kD : in.dim;
   const int nk = in.components;
   const bool moments = in.shifts != nullptr;
 
-  // scratch: log-densities then responsibilities of a tile, vector accumulators, the
-  // workspace of the dynamic-dimension solve
+  // scratch: log-densities then responsibilities of a tile, two per-point rows, vector
+  // accumulators, the workspace of the dynamic-dimension solve
   double* const lp = out.scratch;
-  Vd* const acc_ll = reinterpret_cast<Vd*>(lp + nk * kTile);
+  double* const tops = lp + nk * kTile;  // per point of the tile: the largest log-density,
+  double* const sums = tops + kTile;     // the sum of exponentials, then mask / sum
+  Vd* const acc_ll = reinterpret_cast<Vd*>(sums + kTile);
   Vd* const acc_r = acc_ll + 1;
   Vd* const acc_first = acc_r + nk;
   Vd* const acc_second = acc_first + nk * d;
@@ -215,27 +316,23 @@ void Pass(const MixturePassInput& in, MixturePassOutput& out) {
       }
     }
 
-    // log-sum-exp per point; the exponentials become the responsibilities in place
-    for (int b = 0; b < nb; b += kLanes) {
-      Vd top = Load(lp + b);
-      for (int k = 1; k < nk; ++k) top = Max(top, Load(lp + k * kTile + b));
-      Vd sum = Splat(0.0);
-      for (int k = 0; k < nk; ++k) {
-        const Vd e = ExpNonPositive(Load(lp + k * kTile + b) - top);
-        Store(lp + k * kTile + b, e);
-        sum += e;
-      }
-      const Vd ll = top + LogPositive(sum);
-      const Vd mask = Load(in.mask + t0 + b);
-      acc_ll[0] += ll * mask;
-      if (out.point_loglik) Store(out.point_loglik + t0 + b, ll);
-      const Vd scale = mask / sum;
-      for (int k = 0; k < nk; ++k) {
-        const Vd r = Load(lp + k * kTile + b) * scale;
+    // log-sum-exp per point. Each vector's chain (max, exp, sum, log, division) is long and the
+    // core would wait on it, so several vectors are worked side by side: the exponentials and
+    // their sums two vectors at a time, the logarithms four at a time, then the
+    // responsibilities in place of the exponentials.
+    int b = 0;
+    for (; b + 2 * kLanes <= nb; b += 2 * kLanes) ExpBlocks<2>(lp + b, nk, tops + b, sums + b);
+    for (; b < nb; b += kLanes) ExpBlocks<1>(lp + b, nk, tops + b, sums + b);
+    for (b = 0; b + 4 * kLanes <= nb; b += 4 * kLanes)
+      LogBlocks<4>(tops + b, sums + b, in.mask + t0 + b, acc_ll, out.point_loglik ? out.point_loglik + t0 + b : nullptr);
+    for (; b < nb; b += kLanes)
+      LogBlocks<1>(tops + b, sums + b, in.mask + t0 + b, acc_ll, out.point_loglik ? out.point_loglik + t0 + b : nullptr);
+    for (int k = 0; k < nk; ++k)
+      for (b = 0; b < nb; b += kLanes) {
+        const Vd r = Load(lp + k * kTile + b) * Load(sums + b);
         Store(lp + k * kTile + b, r);
         if (out.resp) Store(out.resp + static_cast<long>(k) * in.points + t0 + b, r);
       }
-    }
     if (!moments) continue;
 
     // responsibility-weighted moments about the shift: sum r, sum r s, sum r s s^T (the lower
@@ -248,9 +345,13 @@ void Pass(const MixturePassInput& in, MixturePassOutput& out) {
       acc_r[k] += sum_r;
       Vd* second = acc_second + k * d * d;
       Vd* first = acc_first + k * d;
-      int i = 0;
-      for (; i + 1 < d; i += 2) MomentRows<2>(x, rk, shift, nb, i, i + 2, d, second, first);
-      if (i < d) MomentRows<1>(x, rk, shift, nb, i, i + 1, d, second, first);
+      if constexpr (kD > 0) {
+        MomentGroups<kD, 0>(x, rk, shift, nb, second, first);
+      } else {
+        int i = 0;
+        for (; i + 1 < d; i += 2) MomentRows<2>(x, rk, shift, nb, i, i + 2, d, second, first);
+        if (i < d) MomentRows<1>(x, rk, shift, nb, i, i + 1, d, second, first);
+      }
     }
   }
 

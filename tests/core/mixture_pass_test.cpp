@@ -41,7 +41,7 @@ TEST_P(MixturePassTest, MatchesDirectEvaluation) {
   const MixturePassFn pass = MixturePassFor(GetParam());
   if (pass == nullptr) GTEST_SKIP() << "this CPU or build lacks " << MixturePassIsaName(GetParam());
 
-  for (const Case& c : {Case{1, 2, 5}, Case{3, 1, 37}, Case{4, 7, 200}, Case{9, 5, 601}, Case{12, 3, 130}}) {
+  for (const Case& c : {Case{1, 2, 5}, Case{3, 1, 37}, Case{4, 7, 200}, Case{7, 3, 50}, Case{9, 5, 601}, Case{10, 2, 300}, Case{12, 3, 130}}) {
     SCOPED_TRACE(::testing::Message() << "D=" << c.d << " K=" << c.k << " N=" << c.n);
     std::mt19937_64 rng(c.d * 100 + c.k);
     std::normal_distribution<double> g;
