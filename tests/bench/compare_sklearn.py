@@ -10,7 +10,9 @@ max_iter=N) from that start (weights_init, means_init, precisions_init) and this
 em_compare (tests/bench/em_compare.cpp, built with `cmake --preset release`) with the same
 iteration count, and prints the best-of-R wall time of each, their ratio, and the largest
 relative difference of every fitted parameter: max |ours - sklearn| / max |sklearn| over each
-component's weight, mean and covariance, and of the total log-likelihood.
+component's weight, mean and covariance, and of the total log-likelihood. Times are CPU times
+of this process (other load on a shared machine inflates wall times, unevenly); wall times are
+printed too.
 
 Run it with Debian's python3 (python3-sklearn 1.2.1, python3-numpy). Exit status 1 when the
 parameters differ by more than 1e-9 relative.
@@ -79,19 +81,21 @@ def precisions(covs):
 
 
 def run_sklearn(X, start, iterations, repeats):
+    """The fitted model, its total log-likelihood, and the best wall and CPU time of a fit."""
     weights, means, covs = start
-    best = float("inf")
+    best_wall = best_cpu = float("inf")
     for _ in range(repeats):
         gm = GaussianMixture(len(weights), covariance_type="full", reg_covar=REG, tol=0.0, max_iter=iterations,
                              weights_init=weights, means_init=means, precisions_init=precisions(covs),
                              init_params="random_from_data", random_state=0)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", ConvergenceWarning)
-            t0 = time.perf_counter()
+            w0, c0 = time.perf_counter(), time.process_time()
             gm.fit(X)
-            best = min(best, time.perf_counter() - t0)
+            best_cpu = min(best_cpu, time.process_time() - c0)
+            best_wall = min(best_wall, time.perf_counter() - w0)
     loglik = gm.score(X) * len(X)
-    return gm, loglik, best
+    return gm, loglik, best_wall, best_cpu
 
 
 def run_ours(binary, X, start, iterations, repeats, workdir, name):
@@ -114,7 +118,7 @@ def relative(ours, ref):
 
 def compare(name, X, k, binary, iterations, repeats, workdir):
     start = time_bin_start(X, k)
-    gm, sk_loglik, sk_seconds = run_sklearn(X, start, iterations, repeats)
+    gm, sk_loglik, sk_wall, sk_cpu = run_sklearn(X, start, iterations, repeats)
     ours = run_ours(binary, X, start, iterations, repeats, workdir, name)
     n, d = X.shape
     diffs = {
@@ -124,14 +128,16 @@ def compare(name, X, k, binary, iterations, repeats, workdir):
         "loglik": relative(ours["loglik"], sk_loglik),
         "last E-step mean loglik": relative(ours["history"][-1], gm.lower_bound_),
     }
-    ratio = sk_seconds / ours["seconds_best"]
-    flops = n * k * d * d * iterations
+    ours_cpu = max(ours["cpu_seconds_best"], 1e-9)
+    ratio = sk_cpu / ours_cpu
+    madds = n * k * d * d * iterations
     print(f"\n{name}: N={n} D={d} K={k}, {iterations} iterations from the same start, best of {repeats}")
-    print(f"  scikit-learn {sklearn_version}: {sk_seconds * 1e3:9.3f} ms  ({sk_seconds / iterations * 1e6:8.1f} us/iter)")
-    print(f"  this project ({ours['instruction_set']}): {ours['seconds_best'] * 1e3:9.3f} ms  "
-          f"({ours['seconds_best'] / iterations * 1e6:8.1f} us/iter, "
-          f"{flops / ours['seconds_best'] / 1e9:.1f} G multiply-adds/s of N*K*D^2 per iteration)")
-    print(f"  speed-up: {ratio:.1f}x")
+    print(f"  scikit-learn {sklearn_version}: {sk_cpu * 1e3:9.3f} ms CPU, {sk_wall * 1e3:9.3f} ms wall "
+          f"({sk_cpu / iterations * 1e6:8.1f} us/iter)")
+    print(f"  this project ({ours['instruction_set']}): {ours_cpu * 1e3:9.3f} ms CPU, "
+          f"{ours['seconds_best'] * 1e3:9.3f} ms wall ({ours_cpu / iterations * 1e6:8.1f} us/iter, "
+          f"{madds / ours_cpu / 1e9:.1f} G multiply-adds/s counting N*K*D^2 per iteration)")
+    print(f"  speed-up: {ratio:.1f}x (CPU time), {sk_wall / ours['seconds_best']:.1f}x (wall)")
     worst = 0.0
     for key, value in diffs.items():
         print(f"  max relative difference, {key:24s} {value:.2e}")

@@ -5,12 +5,14 @@
 // DATA.csv: a header row, then one point per row, comma-separated numbers. INIT.json: the start
 // as {"weights": [K], "means": [[D] x K], "covariances": [[[D] x D] x K]}. Runs EM from that
 // start `repeats` times and prints one JSON object: the fitted parameters, loglik, the
-// per-iteration history, iterations, and the best and median wall time of one fit.
+// per-iteration history, iterations, the best and median wall time of one fit and the best
+// CPU time.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -98,13 +100,18 @@ int main(int argc, char** argv) {
     options.initial = ReadInit(argv[2]);
     options.components = options.initial.K();
 
-    std::vector<double> seconds;
+    // wall time as the fit reports it, and this process's CPU time (what other load on the
+    // machine does not inflate)
+    std::vector<double> seconds, cpu_seconds;
     hst::core::EmResult fit;
     for (int r = 0; r < repeats; ++r) {
+      const std::clock_t c0 = std::clock();
       fit = hst::core::FitGaussianMixture(data, options);
+      cpu_seconds.push_back(static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
       seconds.push_back(fit.seconds);
     }
     std::sort(seconds.begin(), seconds.end());
+    std::sort(cpu_seconds.begin(), cpu_seconds.end());
 
     nlohmann::json out;
     const auto& m = fit.model;
@@ -127,6 +134,7 @@ int main(int argc, char** argv) {
     out["reseeds"] = fit.reseeds;
     out["seconds_best"] = seconds.front();
     out["seconds_median"] = seconds[seconds.size() / 2];
+    out["cpu_seconds_best"] = cpu_seconds.front();
     out["instruction_set"] = fit.instruction_set;
     std::cout << out.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
