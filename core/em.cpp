@@ -2,12 +2,14 @@
 
 #include <Eigen/Cholesky>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -73,8 +75,9 @@ struct PassParameters {
   int k = 0;
   int d = 0;
   std::vector<double> log_const, means, lower, inv_diag;
+  std::vector<Eigen::LLT<Eigen::MatrixXd>> factors;  // kept: refactoring reuses their storage
 
-  PassParameters(int components, int dim) : k(components), d(dim) {
+  PassParameters(int components, int dim) : k(components), d(dim), factors(components, Eigen::LLT<Eigen::MatrixXd>(dim)) {
     log_const.resize(k);
     means.resize(static_cast<std::size_t>(k) * d);
     lower.assign(static_cast<std::size_t>(k) * d * d, 0.0);
@@ -90,20 +93,24 @@ struct PassParameters {
     for (int c = 0; c < k; ++c) {
       const Eigen::MatrixXd& cov = m.covariances[c];
       if (!cov.allFinite() || !m.means.row(c).allFinite() || !(m.weights(c) >= 0.0)) return c;
-      Eigen::LLT<Eigen::MatrixXd> llt(cov);
+      Eigen::LLT<Eigen::MatrixXd>& llt = factors[c];
+      llt.compute(cov);
       if (llt.info() != Eigen::Success) return c;
-      const Eigen::MatrixXd l = llt.matrixL();
-      const Eigen::VectorXd diag = l.diagonal();
-      if (!((diag.array() > 0.0).all() && diag.allFinite())) return c;
-      const double min_pivot2 = diag.array().square().minCoeff();
+      const Eigen::MatrixXd& l = llt.matrixLLT();  // L in the lower triangle
+      double log_det = 0.0, min_pivot2 = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < d; ++i) {
+        const double pivot = l(i, i);
+        if (!(pivot > 0.0) || !std::isfinite(pivot)) return c;
+        log_det += 2.0 * std::log(pivot);
+        min_pivot2 = std::min(min_pivot2, pivot * pivot);
+      }
       if (reg >= 0.0 && min_pivot2 < kSingularRatio * cov.diagonal().maxCoeff() && !(reg > 0.0 && min_pivot2 >= 0.5 * reg))
         return c;
-      const double log_det = 2.0 * diag.array().log().sum();
       log_const[c] = std::log(m.weights(c)) - 0.5 * (d * log_2pi + log_det);
       if (!std::isfinite(log_det) || std::isnan(log_const[c])) return c;
       for (int i = 0; i < d; ++i) {
         means[c * d + i] = m.means(c, i);
-        inv_diag[c * d + i] = 1.0 / diag(i);
+        inv_diag[c * d + i] = 1.0 / l(i, i);
         for (int j = 0; j <= i; ++j) lower[(static_cast<std::size_t>(c) * d + i) * d + j] = l(i, j);
       }
     }
@@ -238,27 +245,35 @@ bool MStep(const PassWorkspace& w, const std::vector<double>& shifts, double reg
   const int k = m.K();
   const int d = m.D();
   bool accurate = true;
-  Eigen::VectorXd counts(k);
+  double total = 0.0;
+  // plain loops into the model's own storage: no allocation per iteration
   for (int c = 0; c < k; ++c) {
     const double rsum = w.resp_sum[c];
     const double nk = rsum + kCountGuard;
-    const Eigen::Map<const Eigen::VectorXd> shift(shifts.data() + c * d, d);
-    const Eigen::Map<const Eigen::VectorXd> first(w.first.data() + c * d, d);
-    const Eigen::Map<const Eigen::MatrixXd> second(w.second.data() + static_cast<std::size_t>(c) * d * d, d, d);
+    const double* shift = shifts.data() + static_cast<std::size_t>(c) * d;
+    const double* first = w.first.data() + static_cast<std::size_t>(c) * d;
+    const double* second = w.second.data() + static_cast<std::size_t>(c) * d * d;
+    Eigen::MatrixXd& cov = m.covariances[c];
     // mean - shift, exactly sum r x / n_k - shift with n_k including the guard
-    const Eigen::VectorXd delta = (first - kCountGuard * shift) / nk;
-    Eigen::MatrixXd cov = (second - delta * first.transpose() - first * delta.transpose() +
-                           rsum * delta * delta.transpose()) /
-                          nk;
-    for (int i = 0; i < d; ++i)
-      if (delta(i) * delta(i) > kMaxShiftRatio2 * std::abs(cov(i, i))) accurate = false;
-    cov = 0.5 * (cov + cov.transpose()).eval();
-    cov.diagonal().array() += reg;
-    m.means.row(c) = (shift + delta).transpose();
-    m.covariances[c] = cov;
-    counts(c) = nk;
+    for (int i = 0; i < d; ++i) m.means(c, i) = (first[i] - kCountGuard * shift[i]) / nk;
+    for (int i = 0; i < d; ++i) {
+      const double di = m.means(c, i);
+      for (int j = 0; j <= i; ++j) {
+        const double dj = m.means(c, j);
+        const double v = (second[i * d + j] - di * first[j] - first[i] * dj + rsum * di * dj) / nk;
+        cov(i, j) = v;
+        cov(j, i) = v;
+      }
+      if (di * di > kMaxShiftRatio2 * std::abs(cov(i, i))) accurate = false;
+    }
+    for (int i = 0; i < d; ++i) {
+      cov(i, i) += reg;
+      m.means(c, i) += shift[i];
+    }
+    m.weights(c) = nk;
+    total += nk;
   }
-  m.weights = counts / counts.sum();
+  m.weights /= total;
   return accurate;
 }
 
@@ -388,6 +403,8 @@ EmResult FitGaussianMixture(const Eigen::Ref<const Eigen::MatrixXd>& data, const
   factor(0);
 
   std::vector<double> shifts(static_cast<std::size_t>(k) * d);
+  GaussianMixture next = model;  // the M-step writes here; swapped with the model every iteration
+  result.history.reserve(static_cast<std::size_t>(options.max_iter));
   double previous = -std::numeric_limits<double>::infinity();
   for (int iter = 1; iter <= options.max_iter; ++iter) {
     // E-step with the moments about the current means, then the M-step
@@ -395,7 +412,6 @@ EmResult FitGaussianMixture(const Eigen::Ref<const Eigen::MatrixXd>& data, const
     const double loglik = RunPass(x, params, shifts.data(), work);
     have_point_loglik = true;
     result.history.push_back(loglik / n);
-    GaussianMixture next = model;
     if (!MStep(work, shifts, options.reg, next)) {
       // a mean moved far: same responsibilities, moments about the new means
       for (int c = 0; c < k; ++c)
@@ -403,7 +419,7 @@ EmResult FitGaussianMixture(const Eigen::Ref<const Eigen::MatrixXd>& data, const
       RunPass(x, params, shifts.data(), work);
       MStep(work, shifts, options.reg, next);
     }
-    model = std::move(next);
+    std::swap(model, next);
     std::fill(used.begin(), used.end(), 0);
     factor(iter);
     result.iterations = iter;

@@ -148,8 +148,7 @@ void BM_PeakMultiplyAdd(benchmark::State& state) {
   const MixturePassIsa isa = BestMixturePassIsa();
   const long rounds = 1'000'000;
   for (auto _ : state) benchmark::DoNotOptimize(RunPeak(isa, rounds));
-  state.counters["madd_per_s"] = benchmark::Counter(static_cast<double>(rounds) * kChains * Lanes(isa),
-                                                    benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["Gmadd_per_s"] = PeakMultiplyAddsPerSecond(isa) / 1e9;
   state.SetLabel(MixturePassIsaName(isa));
 }
 BENCHMARK(BM_PeakMultiplyAdd);
@@ -168,26 +167,29 @@ void RunEm(benchmark::State& state, int demos, int samples, int channels, int k,
   o.initial = FitGaussianMixture(x, start).model;
   o.tol = 0.0;
   o.max_iter = iterations;
-  for (auto _ : state) benchmark::DoNotOptimize(FitGaussianMixture(x, o).loglik);
+  double cpu = 0.0;
+  for (auto _ : state) {
+    const double t0 = ThreadSeconds();
+    benchmark::DoNotOptimize(FitGaussianMixture(x, o).loglik);
+    cpu += ThreadSeconds() - t0;
+  }
 
+  // per EM iteration, from this thread's CPU time (the fit's set-up and final scoring pass
+  // included, so slightly pessimistic)
+  const double per_iter = cpu / static_cast<double>(state.iterations()) / iterations;
   const double n = static_cast<double>(x.rows()), d = static_cast<double>(x.cols());
-  const double madds = n * k * d * d * iterations;
+  const double madds = n * k * d * d;
   const MixturePassIsa isa = BestMixturePassIsa();
-  // counters: a rate inverted is (seconds per fit) / value
-  state.counters["us_per_iter"] =
-      benchmark::Counter(iterations / 1e6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["madd_per_s"] = benchmark::Counter(madds, benchmark::Counter::kIsIterationInvariantRate);
-  // seconds per fit over the floor's seconds per fit
-  state.counters["floor_ratio"] = benchmark::Counter(madds / PeakMultiplyAddsPerSecond(isa),
-                                                     benchmark::Counter::kIsIterationInvariantRate |
-                                                         benchmark::Counter::kInvert);
+  state.counters["us_per_iter"] = per_iter * 1e6;
+  state.counters["Gmadd_per_s"] = madds / per_iter / 1e9;
+  state.counters["floor_ratio"] = per_iter / (madds / PeakMultiplyAddsPerSecond(isa));
   state.SetLabel(MixturePassIsaName(isa));
 }
 
 void BM_EmPaper_5x40_D4_K7(benchmark::State& state) { RunEm(state, 5, 40, 3, 7, 100); }
 BENCHMARK(BM_EmPaper_5x40_D4_K7)->Unit(benchmark::kMicrosecond);
 
-void BM_EmThesis_4x3000_D9_K5(benchmark::State& state) { RunEm(state, 4, 3000, 8, 5, 20); }
+void BM_EmThesis_4x3000_D9_K5(benchmark::State& state) { RunEm(state, 4, 3000, 8, 5, 50); }
 BENCHMARK(BM_EmThesis_4x3000_D9_K5)->Unit(benchmark::kMillisecond);
 
 // ---- scoring, k-means, the direction estimate, the selection strategies ----
