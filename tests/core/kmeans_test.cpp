@@ -33,6 +33,18 @@ TEST(KMeans, SameSeedSameResult) {
   EXPECT_EQ(KMeansPlusPlusCentres(x, 3, 11), KMeansPlusPlusCentres(x, 3, 11));
 }
 
+TEST(KMeans, TheFirstSeedFollowsTheStandardEngine) {
+  // the contract that makes seeds portable: std::mt19937_64 (whose sequence the standard fixes)
+  // turned into [0, 1) by its top 53 bits, times N
+  Eigen::MatrixXd line(1000, 1);
+  for (int i = 0; i < 1000; ++i) line(i, 0) = i;
+  for (const std::uint64_t seed : {0ull, 1ull, 20130709ull}) {
+    std::mt19937_64 engine(seed);
+    const int expected = static_cast<int>(static_cast<double>(engine() >> 11) * 0x1.0p-53 * 1000);
+    EXPECT_EQ(KMeansPlusPlusCentres(line, 1, seed)(0, 0), expected) << "seed " << seed;
+  }
+}
+
 TEST(KMeans, SeedsAreDataPointsAndCoverEveryBlob) {
   const Eigen::MatrixXd x = ThreeBlobs(2);
   for (std::uint64_t seed = 0; seed < 10; ++seed) {
