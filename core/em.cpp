@@ -404,7 +404,7 @@ EmResult FitGaussianMixture(const Eigen::Ref<const Eigen::MatrixXd>& data, const
 
   std::vector<double> shifts(static_cast<std::size_t>(k) * d);
   GaussianMixture next = model;  // the M-step writes here; swapped with the model every iteration
-  result.history.reserve(static_cast<std::size_t>(options.max_iter));
+  result.history.reserve(static_cast<std::size_t>(std::min(options.max_iter, 10000)));
   double previous = -std::numeric_limits<double>::infinity();
   for (int iter = 1; iter <= options.max_iter; ++iter) {
     // E-step with the moments about the current means, then the M-step
