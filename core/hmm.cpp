@@ -42,9 +42,10 @@ bool Allowed(const HmmOptions& o, int i, int j) {
   return o.topology == HmmTopology::kErgodic || (j >= i && j <= i + std::max(1, o.max_jump));
 }
 
-// all sequences side by side as columns, and where each starts
+// all sequences side by side, and where each starts
 struct Stacked {
-  Eigen::MatrixXd X;         // samples as columns                                  (D x N)
+  Eigen::MatrixXd X;         // samples as columns (the emission densities)         (D x N)
+  Eigen::MatrixXd Xt;        // samples as rows, each channel contiguous (M-step)   (N x D)
   std::vector<int> offset;   // first column of each sequence, then N               (M + 1)
 };
 
@@ -52,9 +53,9 @@ Stacked Stack(const std::vector<Eigen::MatrixXd>& sequences) {
   Stacked s;
   s.offset.push_back(0);
   for (const Eigen::MatrixXd& q : sequences) s.offset.push_back(s.offset.back() + static_cast<int>(q.rows()));
-  s.X.resize(sequences.front().cols(), s.offset.back());
-  for (size_t m = 0; m < sequences.size(); ++m)
-    s.X.middleCols(s.offset[m], sequences[m].rows()) = sequences[m].transpose();
+  s.Xt.resize(s.offset.back(), sequences.front().cols());
+  for (size_t m = 0; m < sequences.size(); ++m) s.Xt.middleRows(s.offset[m], sequences[m].rows()) = sequences[m];
+  s.X = s.Xt.transpose();
   return s;
 }
 
@@ -173,10 +174,12 @@ void ScaledBackward(const Eigen::MatrixXd& A, const Eigen::MatrixXd& b, const Ei
 
 // everything one E-step needs, kept across iterations
 struct Workspace {
-  Eigen::MatrixXd log_b, b, alpha, gamma, w;  // (K x N)
+  Eigen::MatrixXd log_b, b, alpha, gamma, w;  // per sample, K contiguous for the recursions (K x N)
+  Eigen::MatrixXd alpha_t, gamma_t, w_t;      // the same transposed for the M-step sums    (N x K)
   Eigen::VectorXd c, shift;                   // (N)
   Eigen::VectorXd column;                     // (N)
   Eigen::MatrixXd scratch;                    // (D x N)
+  Eigen::MatrixXd centred, weighted;          // (N x D)
 };
 
 // forward over every sequence under `hmm`; with `posteriors`, also gamma and w. Returns the total
@@ -206,42 +209,52 @@ double EStep(const HiddenMarkovModel& hmm, const Stacked& data, Workspace* ws, b
   return loglik;
 }
 
-// re-estimates `hmm` from the posteriors in ws (thesis eqs. 2.17-2.20 summed over sequences)
-void MStep(const Stacked& data, const Workspace& ws, const HmmOptions& options, HiddenMarkovModel* hmm) {
+// re-estimates `hmm` from the posteriors in ws (thesis eqs. 2.17-2.20 summed over sequences).
+// Every sum over samples is a dot product of two contiguous columns of the N x . layouts: with
+// D and K this small that beats a general matrix product, which would spend its time packing
+void MStep(const Stacked& data, Workspace* ws, const HmmOptions& options, HiddenMarkovModel* hmm) {
   const int K = hmm->K();
   const int D = hmm->D();
   const Eigen::Index N = data.X.cols();
   const int M = static_cast<int>(data.offset.size()) - 1;
+  ws->gamma_t = ws->gamma.transpose();
 
   // initial state: gamma of each sequence's first sample, averaged
   Eigen::VectorXd initial = Eigen::VectorXd::Zero(K);
-  for (int m = 0; m < M; ++m) initial += ws.gamma.col(data.offset[m]);
+  for (int m = 0; m < M; ++m) initial += ws->gamma.col(data.offset[m]);
   hmm->initial = initial / initial.sum();
 
   // transitions: sum_t xi_t(i, j) = a_ij sum_t alpha_t(i) w_{t+1}(j); w is 0 at every sequence's
-  // first column, so one product over all columns adds nothing across sequence boundaries.
+  // first sample, so one sum over all samples adds nothing across sequence boundaries.
   // A zero a_ij stays zero; a state never left keeps its row
   if (N > 1) {
-    const Eigen::MatrixXd flow = ws.alpha.leftCols(N - 1) * ws.w.rightCols(N - 1).transpose();
-    Eigen::MatrixXd xi = flow.cwiseProduct(hmm->transition);
+    ws->alpha_t = ws->alpha.transpose();
+    ws->w_t = ws->w.transpose();
     for (int i = 0; i < K; ++i) {
-      const double row = xi.row(i).sum();
-      if (row > 0.0 && std::isfinite(row)) hmm->transition.row(i) = xi.row(i) / row;
+      Eigen::RowVectorXd xi(K);
+      for (int j = 0; j < K; ++j)
+        xi(j) = hmm->transition(i, j) == 0.0 ? 0.0
+                                             : hmm->transition(i, j) *
+                                                   ws->alpha_t.col(i).head(N - 1).dot(ws->w_t.col(j).tail(N - 1));
+      const double row = xi.sum();
+      if (row > 0.0 && std::isfinite(row)) hmm->transition.row(i) = xi / row;
     }
   }
 
-  // emissions: gamma-weighted means and covariances, + reg
-  const Eigen::VectorXd occupancy = ws.gamma.rowwise().sum();
-  const Eigen::MatrixXd weighted_sums = data.X * ws.gamma.transpose();  // (D x K)
-  Eigen::MatrixXd centred(D, N);
-  Eigen::MatrixXd scaled(D, N);
+  // emissions: gamma-weighted means and centred covariances, + reg
+  const Eigen::VectorXd occupancy = ws->gamma.rowwise().sum();
+  ws->centred.resize(N, D);
+  ws->weighted.resize(N, D);
   for (int k = 0; k < K; ++k) {
     if (!(occupancy(k) > kEmptyState)) continue;
-    const Eigen::VectorXd mu = weighted_sums.col(k) / occupancy(k);
-    centred = data.X.colwise() - mu;
-    scaled = centred.array().rowwise() * ws.gamma.row(k).array();
-    Eigen::MatrixXd S = (scaled * centred.transpose()) / occupancy(k);
-    S = 0.5 * (S + S.transpose());
+    const auto g = ws->gamma_t.col(k);
+    Eigen::VectorXd mu(D);
+    for (int d = 0; d < D; ++d) mu(d) = data.Xt.col(d).dot(g) / occupancy(k);
+    ws->centred = data.Xt.rowwise() - mu.transpose();
+    ws->weighted = ws->centred.array().colwise() * g.array();
+    Eigen::MatrixXd S(D, D);
+    for (int a = 0; a < D; ++a)
+      for (int b = a; b < D; ++b) S(a, b) = S(b, a) = ws->weighted.col(a).dot(ws->centred.col(b)) / occupancy(k);
     S.diagonal().array() += options.reg;
     hmm->states.means.row(k) = mu.transpose();
     hmm->states.covariances[k] = S;
@@ -357,7 +370,7 @@ HmmFit BaumWelch(const std::vector<Eigen::MatrixXd>& sequences, HiddenMarkovMode
   for (int iteration = 1; iteration <= options.max_iter; ++iteration) {
     const double loglik = EStep(fit.model, data, &ws, true);
     fit.history.push_back(loglik);
-    MStep(data, ws, options, &fit.model);
+    MStep(data, &ws, options, &fit.model);
     fit.iterations = iteration;
     if (options.progress) options.progress(iteration, loglik);
     // scikit-learn's rule: the change of the mean per-sample log-likelihood between E-steps
