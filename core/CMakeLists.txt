@@ -15,3 +15,6 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64" AND CMAKE_CXX_COMPILER_ID
   set_source_files_properties(mixture_pass_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=fast")
   set_source_files_properties(mixture_pass_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma;-ffp-contract=fast")
 endif()
+
+# DTW's distance kernel vectorises std::sqrt only without errno (nothing in core reads errno)
+set_source_files_properties(dtw.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
