@@ -62,7 +62,7 @@ Stacked Stack(const std::vector<Eigen::MatrixXd>& sequences) {
 // log N(x_n | mu_k, Sigma_k) of every sample into row k of log_b (K x N)
 void LogEmissions(const GaussianMixture& states, const Eigen::MatrixXd& X, Eigen::MatrixXd* log_b,
                   Eigen::VectorXd* column, Eigen::MatrixXd* scratch) {
-  const int K = states.K();
+  const int K = static_cast<int>(states.means.rows());
   log_b->resize(K, X.cols());
   column->resize(X.cols());
   GaussianDensity density;
@@ -269,9 +269,12 @@ void ValidateHmm(const HiddenMarkovModel& hmm) {
   const int D = hmm.D();
   if (K < 1) throw InputError("HMM: no state");
   if (D < 1) throw InputError("HMM: the states have no dimension");
-  if (hmm.states.means.rows() != K || static_cast<int>(hmm.states.covariances.size()) != K)
-    throw InputError("HMM: " + std::to_string(K) + " state weights but " + std::to_string(hmm.states.means.rows()) +
-                     " means and " + std::to_string(hmm.states.covariances.size()) + " covariances");
+  if (static_cast<int>(hmm.states.covariances.size()) != K)
+    throw InputError("HMM: " + std::to_string(K) + " state means but " +
+                     std::to_string(hmm.states.covariances.size()) + " covariances");
+  if (hmm.states.weights.size() != 0 && hmm.states.weights.size() != K)
+    throw InputError("HMM: " + std::to_string(K) + " states but " + std::to_string(hmm.states.weights.size()) +
+                     " state weights");
   if (hmm.transition.rows() != K || hmm.transition.cols() != K)
     throw InputError("HMM: the transition matrix is " + std::to_string(hmm.transition.rows()) + " x " +
                      std::to_string(hmm.transition.cols()) + ", expected " + std::to_string(K) + " x " +

@@ -28,11 +28,11 @@ enum class HmmTopology {
 struct HiddenMarkovModel {
   GaussianMixture states;      // emissions: means mu_i (K x D), covariances Sigma_i (K of D x D);
                                // weights = each state's share of the training samples (sum 1), kept
-                               // for display and GMR, unused by the HMM recursions
+                               // for display and GMR, unused by the HMM recursions (may be empty)
   Eigen::MatrixXd transition;  // a_ij = p(s_{t+1} = j | s_t = i), rows sum to 1              (K x K)
   Eigen::VectorXd initial;     // Pi_i = p(s_1 = i), sums to 1                                (K)
 
-  int K() const { return states.K(); }
+  int K() const { return static_cast<int>(states.means.rows()); }
   int D() const { return states.D(); }
 };
 
