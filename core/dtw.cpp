@@ -212,13 +212,18 @@ double Accumulate(const Eigen::Ref<const Eigen::MatrixXd>& a, const Eigen::Ref<c
           const double left = v1[r];
           const double m1 = std::min(diag, up);
           v[r] = cost[r][j + 1] + std::min(m1, left);
-          rows[r][j + 1] = v[r];
           if constexpr (kStore) step[r][j - L] = StepOf(up < diag, left < m1);
         }
+        rows[kStrip - 1][L + s - (kStrip - 1) + 1] = v[kStrip - 1];  // the next strip's prev row
         for (int r = 0; r < kStrip; ++r) {
           v2[r] = v1[r];
           v1[r] = v[r];
         }
+      }
+      // the other rows only ever need their last two values again (the tail sweep reads them)
+      for (int r = 0; r + 1 < kStrip; ++r) {
+        rows[r][L + hot_end - 1 - r + 1] = v1[r];
+        rows[r][L + hot_end - 2 - r + 1] = v2[r];
       }
     }
     for (int s = hot_end; s < last; ++s)
