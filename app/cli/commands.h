@@ -15,4 +15,7 @@ constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitBadInput = 3;
 
+// gesture perform | show (app/cli/gesture_commands.cpp)
+void RegisterGestureCommands(CLI::App& app);
+
 }  // namespace hst::cli
