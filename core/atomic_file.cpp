@@ -152,6 +152,7 @@ std::string ReadFileLimited(const std::string& path, std::size_t max_bytes) {
 
   // read until end of file; pipes and devices report no size, so count while reading
   std::string contents;
+  if (S_ISREG(info.st_mode)) contents.reserve(static_cast<std::size_t>(info.st_size));
   char chunk[1 << 16];
   for (;;) {
     const ssize_t n = ::read(fd, chunk, sizeof chunk);

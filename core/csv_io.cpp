@@ -471,7 +471,11 @@ std::string FormatNumber(double value, int decimals) {
   return s;
 }
 
-std::string FormatDemoSetCsv(const DemoSet& set, const CsvWriteOptions& options) {
+namespace {
+
+// the header line and then one demo's rows at a time, so large sets never sit in memory twice
+template <typename Sink>
+void EmitDemoSetCsv(const DemoSet& set, const CsvWriteOptions& options, Sink&& sink) {
   std::string out;
   if (options.demo_column) out += "demo,";
   out += set.input_name;
@@ -491,12 +495,24 @@ std::string FormatDemoSetCsv(const DemoSet& set, const CsvWriteOptions& options)
       }
       out += '\n';
     }
+    sink(out);
+    out.clear();
   }
-  return out;
+  if (!out.empty()) sink(out);
+}
+
+}  // namespace
+
+std::string FormatDemoSetCsv(const DemoSet& set, const CsvWriteOptions& options) {
+  std::string text;
+  EmitDemoSetCsv(set, options, [&](const std::string& piece) { text += piece; });
+  return text;
 }
 
 void WriteDemoSetCsv(const std::string& path, const DemoSet& set, const CsvWriteOptions& options) {
-  WriteFileAtomic(path, FormatDemoSetCsv(set, options));
+  AtomicFileWriter writer(path);
+  EmitDemoSetCsv(set, options, [&](const std::string& piece) { writer.Write(piece); });
+  writer.Commit();
 }
 
 void WriteDemoSetFolder(const std::string& folder, const DemoSet& set, CsvWriteOptions options) {
