@@ -23,6 +23,25 @@ core::DemoSet LoadDemoSet(const DataOptions& options, std::vector<core::DemoSour
   return core::ReadDemoSet(options.path, read, sources);
 }
 
+void AddPreprocessOptions(CLI::App* sub, core::PreprocessOptions* options) {
+  sub->add_option("--resample", options->resample,
+                  "resample each demo to T samples evenly spaced in its normalised time (paper: 40; 0 = off)")
+      ->check(CLI::Range(0, 10000000))
+      ->capture_default_str();
+  sub->add_option("--smooth", options->smooth, "moving-average window W in samples, after resampling (paper: 4; 0 = off)")
+      ->check(CLI::Range(0, 10000000))
+      ->capture_default_str();
+  sub->add_option_function<std::string>(
+         "--time", [options](const std::string& name) { options->time = core::ParseTimeNormalisation(name); },
+         "input after preprocessing: keep (as recorded), unit (normalised time 0..1) or step (index 1..T, the paper's)")
+      ->check(CLI::IsMember({"keep", "unit", "step"}))
+      ->default_str("keep");
+}
+
+Json PreprocessJson(const core::PreprocessOptions& options) {
+  return {{"resample", options.resample}, {"smooth", options.smooth}, {"time", core::TimeNormalisationName(options.time)}};
+}
+
 void PrintJson(const Json& object) {
   std::cout << object.dump(2) << std::endl;
 }

@@ -10,6 +10,7 @@
 
 #include "core/csv_io.h"
 #include "core/demo_set.h"
+#include "core/preprocess.h"
 
 namespace hst::cli {
 
@@ -29,6 +30,12 @@ void AddDataOptions(CLI::App* sub, DataOptions* options, const std::string& name
 // read the set the options name; min_samples per demo
 core::DemoSet LoadDemoSet(const DataOptions& options, std::vector<core::DemoSource>* sources = nullptr,
                           int min_samples = 2);
+
+// --resample T, --smooth W, --time keep|unit|step
+void AddPreprocessOptions(CLI::App* sub, core::PreprocessOptions* options);
+
+// JSON of preprocessing settings: {"resample", "smooth", "time"}
+Json PreprocessJson(const core::PreprocessOptions& options);
 
 // print one JSON object on stdout (doubles in their exact shortest form)
 void PrintJson(const Json& object);
