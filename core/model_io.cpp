@@ -8,17 +8,17 @@
 #include "core/error.h"
 #include "core/gaussian.h"
 #include "core/json_detail.h"
+#include "core/model_json_detail.h"
 
 namespace hst::core {
-
-namespace {
 
 using detail::At;
 using detail::Json;
 using detail::JsonReader;
 using detail::ToJson;
+using detail::kSchemaVersion;
 
-constexpr int kSchemaVersion = 1;
+namespace {
 
 //---------------- writing ----------------
 
@@ -43,7 +43,11 @@ Json TrainingToJson(const TrainingRecord& t) {
           {"seed", t.seed}};
 }
 
+}  // namespace
+
 //---------------- reading ----------------
+
+namespace detail {
 
 PreprocessOptions ReadPreprocessing(const JsonReader& r, const Json& j, std::string* alignment) {
   const std::string path = "preprocessing";
@@ -66,6 +70,10 @@ PreprocessOptions ReadPreprocessing(const JsonReader& r, const Json& j, std::str
   }
   return p;
 }
+
+}  // namespace detail
+
+namespace {
 
 SelectionRecord ReadSelection(const JsonReader& r, const Json& j) {
   const std::string path = "selection";
@@ -108,6 +116,10 @@ SelectionRecord ReadSelection(const JsonReader& r, const Json& j) {
   return s;
 }
 
+}  // namespace
+
+namespace detail {
+
 TrainingRecord ReadTraining(const JsonReader& r, const Json& j) {
   const std::string path = "training";
   r.Object(j, path);
@@ -138,7 +150,7 @@ TrainingRecord ReadTraining(const JsonReader& r, const Json& j) {
   return t;
 }
 
-}  // namespace
+}  // namespace detail
 
 //---------------- mixture validation ----------------
 
@@ -214,62 +226,103 @@ std::string SkillModelToJson(const SkillModel& model) {
   return doc.dump(1) + "\n";
 }
 
-SkillModel ParseSkillModel(std::string_view json_text, const std::string& source_name, const ModelLimits& limits) {
-  const JsonReader r{source_name};
-  const Json doc = r.Parse(json_text);
-  r.Object(doc, "");
+namespace detail {
 
+// schema_version and kind; `kind` is what the caller reads ("gmm" or "hmm")
+void ReadKind(const JsonReader& r, const Json& doc, const std::string& kind) {
+  r.Object(doc, "");
   if (const Json* v = r.Optional(doc, "schema_version")) {
     const long version = r.Integer(*v, "schema_version", 1, 1'000'000);
     if (version > kSchemaVersion)
       r.Fail("schema_version", "written by a newer program (version " + std::to_string(version) + "; this one reads " +
                                    std::to_string(kSchemaVersion) + ")");
   }
-  if (const Json* v = r.Optional(doc, "kind")) {
-    const std::string kind = r.String(*v, "kind");
-    if (kind == "hmm") r.Fail("kind", "this is an HMM file; use it with `gmra`");
-    if (kind != "gmm") r.Fail("kind", "unknown model kind '" + kind + "' (expected \"gmm\")");
-  }
+  const Json* v = r.Optional(doc, "kind");
+  const std::string found = v ? r.String(*v, "kind") : std::string("gmm");
+  if (found == kind) return;
+  if (found == "hmm") r.Fail("kind", "this is an HMM file (from `hmm`); use it with `gmra`");
+  if (found == "gmm") r.Fail("kind", "this is a GMM model file (from `fit`), not an HMM");
+  r.Fail("kind", "unknown model kind '" + found + "' (expected \"" + kind + "\")");
+}
 
-  SkillModel model;
-  model.features = r.Strings(r.Member(doc, "features", ""), "features");
-  const long D = static_cast<long>(model.features.size());
+// features, then weights (optional: uniform when absent), means and covariances, validated
+void ReadMixture(const JsonReader& r, const Json& doc, const ModelLimits& limits, bool weights_required,
+                 std::vector<std::string>* features, GaussianMixture* gmm) {
+  *features = r.Strings(r.Member(doc, "features", ""), "features");
+  const long D = static_cast<long>(features->size());
   if (D < 2) r.Fail("features", "a model needs an input and at least one output feature");
-  if (D > limits.max_dimensions) r.Fail("features", std::to_string(D) + " features exceed the limit of " + std::to_string(limits.max_dimensions));
+  if (D > limits.max_dimensions)
+    r.Fail("features", std::to_string(D) + " features exceed the limit of " + std::to_string(limits.max_dimensions));
   std::set<std::string> unique;
   for (long i = 0; i < D; ++i) {
-    if (model.features[i].empty()) r.Fail(At("features", i), "empty feature name");
-    if (!unique.insert(model.features[i]).second) r.Fail(At("features", i), "duplicate feature '" + model.features[i] + "'");
+    if ((*features)[i].empty()) r.Fail(At("features", i), "empty feature name");
+    if (!unique.insert((*features)[i]).second) r.Fail(At("features", i), "duplicate feature '" + (*features)[i] + "'");
   }
 
-  // shapes first: K from the weights, checked against K and D when given
-  const Json& weights = r.Array(r.Member(doc, "weights", ""), "weights");
-  const long K = static_cast<long>(weights.size());
-  if (K < 1) r.Fail("weights", "a model needs at least one component");
-  if (K > limits.max_components) r.Fail("weights", std::to_string(K) + " components exceed the limit of " + std::to_string(limits.max_components));
-  if (K * D * D > limits.max_numbers) r.Fail("covariances", "the model is larger than the limit of " + std::to_string(limits.max_numbers) + " numbers");
+  // shapes first: K from the weights (or the means), checked against K and D when given
+  const Json* weights = weights_required ? &r.Member(doc, "weights", "") : r.Optional(doc, "weights");
+  const Json& means = r.Array(r.Member(doc, "means", ""), "means");
+  const long K = weights ? static_cast<long>(r.Array(*weights, "weights").size()) : static_cast<long>(means.size());
+  const char* count_of = weights ? "weights" : "means";
+  if (K < 1) r.Fail(count_of, "a model needs at least one component");
+  if (K > limits.max_components)
+    r.Fail(count_of, std::to_string(K) + " components exceed the limit of " + std::to_string(limits.max_components));
+  if (K * D * D > limits.max_numbers)
+    r.Fail("covariances", "the model is larger than the limit of " + std::to_string(limits.max_numbers) + " numbers");
   if (const Json* v = r.Optional(doc, "K"))
-    if (r.Integer(*v, "K", 1, limits.max_components) != K) r.Fail("K", "is " + v->dump() + " but there are " + std::to_string(K) + " weights");
+    if (r.Integer(*v, "K", 1, limits.max_components) != K)
+      r.Fail("K", "is " + v->dump() + " but there are " + std::to_string(K) + " " + count_of);
   if (const Json* v = r.Optional(doc, "D"))
-    if (r.Integer(*v, "D", 1, limits.max_dimensions) != D) r.Fail("D", "is " + v->dump() + " but there are " + std::to_string(D) + " features");
+    if (r.Integer(*v, "D", 1, limits.max_dimensions) != D)
+      r.Fail("D", "is " + v->dump() + " but there are " + std::to_string(D) + " features");
 
-  model.gmm.weights = r.Vector(weights, "weights", K);
-  model.gmm.means = r.Matrix(r.Member(doc, "means", ""), "means", K, D);
+  gmm->weights = weights ? r.Vector(*weights, "weights", K) : Eigen::VectorXd::Constant(K, 1.0 / static_cast<double>(K));
+  gmm->means = r.Matrix(means, "means", K, D);
   const Json& covariances = r.Array(r.Member(doc, "covariances", ""), "covariances");
   if (static_cast<long>(covariances.size()) != K)
-    r.Fail("covariances", "expected " + std::to_string(K) + " matrices (one per weight), found " + std::to_string(covariances.size()));
-  for (long k = 0; k < K; ++k) model.gmm.covariances.push_back(r.Matrix(covariances[k], At("covariances", k), D, D));
-  ValidateMixture(model.gmm, source_name, limits);
+    r.Fail("covariances", "expected " + std::to_string(K) + " matrices (one per " + (weights ? "weight" : "mean") +
+                              "), found " + std::to_string(covariances.size()));
+  gmm->covariances.clear();
+  for (long k = 0; k < K; ++k) gmm->covariances.push_back(r.Matrix(covariances[k], At("covariances", k), D, D));
+  ValidateMixture(*gmm, r.file, limits);
+}
+
+std::optional<InputRange> ReadInputRange(const JsonReader& r, const Json& doc) {
+  const Json* v = r.Optional(doc, "input_range");
+  if (!v) return std::nullopt;
+  const Eigen::VectorXd range = r.Vector(*v, "input_range", 2);
+  if (!(range(0) < range(1))) r.Fail("input_range", "the first value must be below the second");
+  return InputRange{range(0), range(1)};
+}
+
+// a probability vector: finite, non-negative, summing to 1
+void CheckDistribution(const JsonReader& r, const Eigen::VectorXd& p, const std::string& path, double tolerance) {
+  for (Eigen::Index i = 0; i < p.size(); ++i)
+    if (p(i) < 0.0) r.Fail(At(path, static_cast<long>(i)), "negative probability " + FormatNumber(p(i)));
+  if (std::abs(p.sum() - 1.0) > tolerance)
+    r.Fail(path, "sums to " + FormatNumber(p.sum()) + " (must be 1 within " + FormatNumber(tolerance) + ")");
+}
+
+}  // namespace detail
+
+using detail::ReadInputRange;
+using detail::ReadKind;
+using detail::ReadMixture;
+using detail::ReadPreprocessing;
+using detail::ReadTraining;
+
+SkillModel ParseSkillModel(std::string_view json_text, const std::string& source_name, const ModelLimits& limits) {
+  const JsonReader r{source_name};
+  const Json doc = r.Parse(json_text);
+  ReadKind(r, doc, "gmm");
+  SkillModel model;
+  ReadMixture(r, doc, limits, true, &model.features, &model.gmm);
 
   // the optional parts
   if (const Json* v = r.Optional(doc, "preprocessing")) model.preprocessing = ReadPreprocessing(r, *v, &model.alignment);
   if (const Json* v = r.Optional(doc, "selection")) model.selection = ReadSelection(r, *v);
   if (const Json* v = r.Optional(doc, "training")) model.training = ReadTraining(r, *v);
-  if (const Json* v = r.Optional(doc, "input_range")) {
-    const Eigen::VectorXd range = r.Vector(*v, "input_range", 2);
-    if (!(range(0) < range(1))) r.Fail("input_range", "the first value must be below the second");
-    model.input_range = InputRange{range(0), range(1)};
-  }
+  model.input_range = ReadInputRange(r, doc);
   if (const Json* v = r.Optional(doc, "expected_loglik_mean")) model.expected_loglik_mean = r.Number(*v, "expected_loglik_mean");
   if (const Json* v = r.Optional(doc, "expected_duration")) model.expected_duration = r.Number(*v, "expected_duration");
   if (const Json* v = r.Optional(doc, "duration_sd")) model.duration_sd = r.Number(*v, "duration_sd");
