@@ -75,3 +75,13 @@ std::string Fixed(double value, int decimals) {
 }
 
 }  // namespace hst::cli
+
+namespace hst::cli {
+
+std::string Short(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
+}  // namespace hst::cli

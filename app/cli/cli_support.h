@@ -67,5 +67,7 @@ class Progress {
 
 // "1.23" with a fixed number of decimals, for human-readable reports
 std::string Fixed(double value, int decimals);
+// a number with 6 significant digits, for human-readable reports ("0.0123457", "1.5e-09")
+std::string Short(double value);
 
 }  // namespace hst::cli

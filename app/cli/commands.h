@@ -15,6 +15,10 @@ constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitBadInput = 3;
 
+// reproduce | score (app/cli/reproduce_commands.cpp)
+void RegisterReproduceCommands(CLI::App& app);
+// align | hmm | gmra (app/cli/sequence_commands.cpp)
+void RegisterSequenceCommands(CLI::App& app);
 // gesture perform | show (app/cli/gesture_commands.cpp)
 void RegisterGestureCommands(CLI::App& app);
 
