@@ -254,7 +254,10 @@ ParsedFile ParseFile(std::string_view text, const std::string& file, const CsvRe
     throw InputError(file, header_line, input_col + 1, "the demo id column cannot be the input column");
   std::vector<int> channel_cols;
   std::vector<std::string> channel_names;
-  if (options.channels.empty()) {
+  HST_ASSERT(!(options.input_only && !options.channels.empty()) && "input_only reads no channels");
+  if (options.input_only) {
+    // the input column alone
+  } else if (options.channels.empty()) {
     for (int c = 0; c < columns; ++c)
       if (c != demo_col && c != input_col) channel_cols.push_back(c);
   } else {
@@ -269,7 +272,7 @@ ParsedFile ParseFile(std::string_view text, const std::string& file, const CsvRe
       channel_cols.push_back(c);
     }
   }
-  if (channel_cols.empty())
+  if (channel_cols.empty() && !options.input_only)
     throw InputError(file, header_line, 0, "no channels to read: the file has only the input column '" + input_name + "'");
   for (const int c : channel_cols) channel_names.push_back(header[c]);
 

@@ -34,6 +34,8 @@ struct CsvReadOptions {
   std::string input_column;                   // name of the input column; empty = the first non-demo column
   std::vector<std::string> channels;          // channels to keep, in this order; empty = every other column
                                               // (the input column, if listed, is skipped)
+  bool input_only = false;                    // read the input column alone (values T x 0), e.g. a
+                                              // query sequence for GMRa; `channels` must be empty
   int min_samples = 2;                        // fewest samples one demo may have
   std::size_t max_file_bytes = 256u << 20;    // refuse larger files (256 MiB)
   std::size_t max_line_bytes = 1u << 20;      // refuse longer lines (1 MiB): a sign of a non-CSV file

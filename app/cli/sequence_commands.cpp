@@ -1,4 +1,5 @@
 // skilltrainer-cli align | hmm | gmra: the time-series learners (DTW alignment, HMM, GMRa).
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -8,8 +9,10 @@
 #include "core/error.h"
 #include "core/direction_change.h"
 #include "core/dtw.h"
+#include "core/gmra.h"
 #include "core/hmm.h"
 #include "core/hmm_io.h"
+#include "core/model_io.h"
 #include "core/preprocess.h"
 
 namespace hst::cli {
@@ -146,6 +149,84 @@ void RunHmm(const HmmCliOptions& o) {
   std::printf("wrote %s\n", o.out.c_str());
 }
 
+//---------------- gmra ----------------
+
+struct GmraOptions {
+  std::string hmm;
+  std::string input_file;
+  std::string input;                  // the input column in INPUT.csv; default the HMM's input name
+  std::vector<std::string> features;  // outputs to produce; empty = all
+  std::string covariance = "total";
+  std::string out;
+  bool json = false;
+};
+
+void RunGmra(const GmraOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const core::HmmSkillModel model = core::LoadHmmSkillModel(o.hmm);
+  core::CsvReadOptions read;
+  read.input_column = o.input.empty() ? model.input_name() : o.input;
+  read.input_only = true;
+  std::vector<core::DemoSource> sources;
+  const core::DemoSet queries = core::ReadDemoSet(o.input_file, read, &sources);
+
+  // outputs by name, in the HMM's feature order
+  core::GmrOptions options;
+  options.inputs = {0};
+  std::vector<std::string> names;
+  for (int c = 1; c < model.D(); ++c)
+    if (o.features.empty() || std::find(o.features.begin(), o.features.end(), model.features[c]) != o.features.end()) {
+      options.outputs.push_back(c);
+      names.push_back(model.features[c]);
+    }
+  for (const std::string& f : o.features)
+    if (std::find(names.begin(), names.end(), f) == names.end())
+      UsageError("--features", "the HMM has no output '" + f + "'");
+  options.covariance = o.covariance == "within" ? core::GmrCovariance::kWithinComponent : core::GmrCovariance::kTotal;
+
+  // each input sequence on its own: the forward variable restarts with every sequence
+  const std::vector<std::string> header = core::GmrCsvHeader(model.input_name(), names);
+  const bool several = queries.demo_count() > 1;
+  Eigen::MatrixXd rows(queries.total_samples(), static_cast<Eigen::Index>(header.size()) + (several ? 1 : 0));
+  int row = 0;
+  for (int m = 0; m < queries.demo_count(); ++m) {
+    const core::Demonstration& q = queries.demos[m];
+    const core::GmrResult r = core::Gmra(model.hmm, q.input, options);
+    for (int i = 0; i < q.samples(); ++i, ++row) {
+      int c = 0;
+      if (several) rows(row, c++) = m + 1;
+      rows(row, c++) = q.input(i);
+      for (Eigen::Index k = 0; k < r.means.cols(); ++k) rows(row, c++) = r.means(i, k);
+      for (Eigen::Index a = 0; a < r.means.cols(); ++a)
+        for (Eigen::Index b = a; b < r.means.cols(); ++b) rows(row, c++) = r.covariances[i](a, b);
+    }
+  }
+  std::vector<std::string> columns = header;
+  if (several) columns.insert(columns.begin(), "demo");
+  core::WriteCsvTable(o.out, columns, rows);
+  const double seconds = SecondsSince(start);
+
+  if (o.json) {
+    PrintJson({{"rows", queries.total_samples()},
+               {"sequences", queries.demo_count()},
+               {"K", model.K()},
+               {"input", model.input_name()},
+               {"outputs", names},
+               {"covariance", o.covariance},
+               {"out", o.out},
+               {"seconds", seconds}});
+    return;
+  }
+  std::printf("GMRa: %d input sequence%s, %d rows, %d states, outputs %s\n", queries.demo_count(), several ? "s" : "",
+              queries.total_samples(), model.K(), [&] {
+                std::string s;
+                for (const std::string& n : names) s += (s.empty() ? "" : ",") + n;
+                return s;
+              }()
+                                                     .c_str());
+  std::printf("wrote %s\n", o.out.c_str());
+}
+
 }  // namespace
 
 void RegisterSequenceCommands(CLI::App& app) {
@@ -179,6 +260,20 @@ void RegisterSequenceCommands(CLI::App& app) {
   hmm->add_option("--out", h->out, "HMM JSON")->required();
   hmm->add_flag("--json", h->json, "print a JSON summary");
   hmm->callback([h] { RunHmm(*h); });
+
+  auto g = std::make_shared<GmraOptions>();
+  CLI::App* gmra = app.add_subcommand("gmra", "GMR weighted by the HMM's forward variable (thesis eq. 2.21): outputs for an input sequence");
+  gmra->add_option("HMM", g->hmm, "HMM JSON (from hmm)")->required();
+  gmra->add_option("INPUT", g->input_file, "CSV with the input column (several demos: each is a sequence); used as is, in the HMM's input units")
+      ->required();
+  gmra->add_option("--input", g->input, "the input column of INPUT (default: the HMM's input name)");
+  gmra->add_option("--features", g->features, "outputs to produce, comma-separated (default: all)")->delimiter(',');
+  gmra->add_option("--covariance", g->covariance, "total (law of total covariance) or within (within-state only)")
+      ->check(CLI::IsMember({"total", "within"}))
+      ->capture_default_str();
+  gmra->add_option("--out", g->out, "output CSV: [demo,] input, mean_<c>..., cov_<a>_<b> for a <= b")->required();
+  gmra->add_flag("--json", g->json, "print a JSON summary");
+  gmra->callback([g] { RunGmra(*g); });
 }
 
 }  // namespace hst::cli

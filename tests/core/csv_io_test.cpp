@@ -290,6 +290,17 @@ TEST(CsvIo, RandomJunkNeverCrashes) {
   EXPECT_GT(parsed, 0);
 }
 
+TEST(CsvIo, ReadsTheInputColumnAlone) {
+  const DemoSet set = ParseDemoSetCsv("demo,step,x\n1,1,5\n1,2,zz\n2,1,7\n2,2,8\n", "mem.csv",
+                                      With([](CsvReadOptions& o) { o.input_only = true; }));
+  ASSERT_EQ(set.demo_count(), 2);
+  EXPECT_EQ(set.channel_count(), 0);
+  EXPECT_EQ(set.demos[0].values.cols(), 0);
+  EXPECT_EQ(set.demos[0].values.rows(), 2);
+  EXPECT_EQ(set.demos[1].input(1), 2.0);
+  EXPECT_NO_THROW(ParseDemoSetCsv("t\n0\n1\n", "mem.csv", With([](CsvReadOptions& o) { o.input_only = true; })));
+}
+
 TEST(CsvIo, ReadsTheHeaderAlone) {
   TempFolder dir;
   WriteText(dir.File("h.csv"), "\xEF\xBB\xBF# note\ndemo,t,x\n1,0,1\n");
