@@ -151,8 +151,9 @@ void FalconUsbEmulator::AnswerCommand(const FalconCommand& command) {
   last_command_ = command;
 
   // the motors push the grip: solve J^T F = tau for the force they produce
-  const Eigen::Vector3d tau(-command.motor[0] / kFalconMotorCommandPerNm, -command.motor[1] / kFalconMotorCommandPerNm,
-                            -command.motor[2] / kFalconMotorCommandPerNm);
+  const double sign = options_.reversed_motors ? 1.0 : -1.0;
+  const Eigen::Vector3d tau(sign * command.motor[0] / kFalconMotorCommandPerNm, sign * command.motor[1] / kFalconMotorCommandPerNm,
+                            sign * command.motor[2] / kFalconMotorCommandPerNm);
   Eigen::Matrix3d J;
   f_motor_N_N_.setZero();
   if (FalconJacobian(p_N_m_, &J)) f_motor_N_N_ = J.transpose().fullPivLu().solve(tau);

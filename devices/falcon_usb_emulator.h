@@ -38,6 +38,7 @@ struct FalconEmulatorOptions {
   double hand_damping_Ns_per_m = 4.0;
   double grip_mass_kg = 0.15;
   std::int16_t unhomed_offset_counts = 400;  // encoder zero at power-up, before homing
+  bool reversed_motors = false;              // motors wired the other way round: a frame/sign error
 };
 // clang-format on
 
