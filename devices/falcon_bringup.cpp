@@ -82,9 +82,12 @@ struct Runner {
     const auto start = Clock::now();
     while (device.homing_state() != FalconHomingState::kHomed) {
       if (!Tick(Eigen::Vector3d::Zero())) return FaultStep("homing");
-      if (Seconds(start, Clock::now()) > options.homing_timeout_s) {
+      // the user's time limit covers the gesture; the settle delay after it is the device's
+      const FalconHomingState now = device.homing_state();
+      const bool gesture_pending = now == FalconHomingState::kHoming || now == FalconHomingState::kUnhomed;
+      if (gesture_pending && Seconds(start, Clock::now()) > options.homing_timeout_s) {
         char text[200];
-        std::snprintf(text, sizeof text, "the homing gesture was not completed within %.0f s (state: %s)",
+        std::snprintf(text, sizeof text, "the homing gesture was not completed within %.1f s (state: %s)",
                       options.homing_timeout_s, FalconHomingStateName(device.homing_state()));
         return Failed("homing", text,
                       "pull the grip all the way out toward you until it stops, then push it straight back in; the LED "

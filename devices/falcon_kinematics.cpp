@@ -178,8 +178,12 @@ Eigen::Vector3d FalconTorques(const Eigen::Matrix3d& J_m_per_rad, const Eigen::V
 }
 
 FalconMotorCommands FalconMotorCommandsFromTorques(const Eigen::Vector3d& tau_Nm) {
+  return FalconLimitMotorCommands(-tau_Nm * kFalconMotorCommandPerNm);
+}
+
+FalconMotorCommands FalconLimitMotorCommands(const Eigen::Vector3d& requested) {
   FalconMotorCommands out;
-  out.requested = -tau_Nm * kFalconMotorCommandPerNm;
+  out.requested = requested;
   if (!out.requested.allFinite()) {
     out.rejected = true;
     out.scale = 0.0;

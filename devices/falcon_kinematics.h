@@ -117,6 +117,8 @@ Eigen::Vector3d FalconTorques(const Eigen::Matrix3d& J_m_per_rad, const Eigen::V
 // motor commands = -tau * 10000, scaled down together when any exceeds int16 so the force
 // keeps its direction, then clamped to +-32767 before packing (values never wrap)
 FalconMotorCommands FalconMotorCommandsFromTorques(const Eigen::Vector3d& tau_Nm);
+// the same limit applied to raw motor command values (diagnostics: `falcon encode --commands`)
+FalconMotorCommands FalconLimitMotorCommands(const Eigen::Vector3d& requested);
 
 // encoder counts <-> motor angle
 double FalconEncoderToTheta(std::int32_t counts, const FalconEncoderModel& m = DefaultFalconEncoder());

@@ -15,4 +15,7 @@ constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitBadInput = 3;
 
+// falcon encode | decode | ik | fk | torque | probe | bringup (app/cli/falcon_commands.cpp)
+void RegisterFalconCommands(CLI::App& app);
+
 }  // namespace hst::cli
