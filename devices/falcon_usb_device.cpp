@@ -173,7 +173,7 @@ bool FalconUsbDevice::ExchangePacket(FalconReport* report) {
   FalconCommand command;
   const bool forces = homing_.ForcesAllowed();
   if (forces) command.motor = pending_motor_;
-  command.leds = forces ? user_leds_ : homing_.Leds();
+  command.leds = forces ? user_leds_.load(std::memory_order_relaxed) : homing_.Leds();
   command.homing_mode = homing_.HomingBit();
   const FalconPacket packet = EncodeCommand(command);
   stats_.last_motor = command.motor;

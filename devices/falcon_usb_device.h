@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -88,8 +89,9 @@ class FalconUsbDevice : public HapticDevice {
   bool Read(DeviceState* state) override;
   void WriteForce(const Eigen::Vector3d& f_D_N) override;
 
-  // LEDs shown once homed (kFalconLed* bits); before that the LEDs show the homing state
-  void SetLeds(std::uint8_t leds) { user_leds_ = leds; }
+  // LEDs shown once homed (kFalconLed* bits); before that the LEDs show the homing state.
+  // Safe from any thread; the other accessors belong to the servo thread (or a stopped loop).
+  void SetLeds(std::uint8_t leds) { user_leds_.store(leds, std::memory_order_relaxed); }
   FalconHomingState homing_state() const { return homing_.state(); }
   // what to tell the user about homing now
   const char* HomingPrompt() const { return homing_.Prompt(); }
@@ -118,7 +120,7 @@ class FalconUsbDevice : public HapticDevice {
   Eigen::Matrix3d J_m_per_rad_ = Eigen::Matrix3d::Zero();  // at p_N_m_
   bool have_jacobian_ = false;
   std::array<std::int16_t, 3> pending_motor_{};       // sent by the next Read
-  std::uint8_t user_leds_ = kFalconLedGreen;
+  std::atomic<std::uint8_t> user_leds_{kFalconLedGreen};
 
   double Now() const;
   bool ExchangePacket(FalconReport* report);
