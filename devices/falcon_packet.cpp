@@ -146,10 +146,11 @@ void FalconStreamDecoder::Feed(std::span<const std::uint8_t> bytes) {
   const std::uint8_t* data = bytes.data();
   // a read larger than the whole buffer: only its tail can still matter
   if (n > kCapacity) {
-    skipped_bytes_ += n - kCapacity;
-    stream_offset_ += n - kCapacity;
+    const std::size_t drop = n - kCapacity;
+    skipped_bytes_ += buffered() + drop;
     Consume(buffered());
-    data += n - kCapacity;
+    stream_offset_ += drop;
+    data += drop;
     n = kCapacity;
   }
   if (end_ + n > kCapacity) {

@@ -1,6 +1,7 @@
 #include "devices/falcon_usb_device.h"
 
 #include <cmath>
+#include <cstdlib>
 
 #include "devices/falcon_firmware.h"
 #include "devices/falcon_frames.h"
@@ -105,15 +106,21 @@ bool FalconUsbDevice::Open(std::string* error) {
   if (probe.usb_status == kUsbErrorNoDevice) return fail(kReasonUnplugged);
   if (!probe.running) {
     open_log_.push_back("no firmware running: it has to be uploaded");
-    if (options_.firmware_path.empty()) {
+    // a device string like "falcon:0" carries no path: the environment can supply one
+    std::string path = options_.firmware_path;
+    if (path.empty()) {
+      const char* env = std::getenv("HST_FALCON_FIRMWARE");
+      if (env) path = env;
+    }
+    if (path.empty()) {
       return fail(
           "the Falcon has no firmware running (it needs an upload after every power-up): give the firmware file with "
-          "--firmware FILE (FalconUsbOptions::firmware_path). It comes with Novint's Falcon driver/SDK or libnifalcon's "
-          "firmware/ folder (e.g. nvent_firmware.bin); this project does not ship it");
+          "--firmware FILE or the environment variable HST_FALCON_FIRMWARE. It comes with Novint's Falcon driver/SDK "
+          "or libnifalcon's firmware/ folder (e.g. nvent_firmware.bin); this project does not ship it");
     }
     std::vector<std::uint8_t> image;
     std::string file_error;
-    if (!ReadFirmwareFile(options_.firmware_path, &image, &file_error)) return fail(file_error);
+    if (!ReadFirmwareFile(path, &image, &file_error)) return fail(file_error);
     FirmwareUploadOptions upload;
     upload.attempts = options_.firmware_attempts;
     const FirmwareUploadResult result = UploadFalconFirmware(

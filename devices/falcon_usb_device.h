@@ -41,6 +41,7 @@ class UsbTransport;
 struct FalconUsbOptions {
   int index = 0;                             // which Falcon, in USB enumeration order
   std::string firmware_path;                 // Novint firmware image; needed when none runs yet
+                                             // (empty: $HST_FALCON_FIRMWARE, for device strings)
   int firmware_attempts = 10;                // upload attempts (each closes and reopens)
   double homing_settle_s = 0.5;              // homed this long before forces are allowed
   unsigned io_timeout_ms = 50;               // per transfer in the servo loop; a timeout is a fault

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -328,7 +329,19 @@ TEST_F(FalconUsbDeviceTest, FirmwareLoadThatNeedsRetriesSucceeds) {
   EXPECT_TRUE(saw_attempt_3);
 }
 
+TEST_F(FalconUsbDeviceTest, FirmwarePathCanComeFromTheEnvironment) {
+  ::setenv("HST_FALCON_FIRMWARE", firmware_.c_str(), 1);
+  FalconUsbEmulator emu;
+  FalconUsbOptions o;  // no path, as from the device string "falcon:0"
+  FalconUsbDevice dev(o, std::make_unique<FlakyTransport>(&emu));
+  std::string error;
+  EXPECT_TRUE(dev.Open(&error)) << error;
+  EXPECT_EQ(emu.uploaded_image().size(), 700u);
+  ::unsetenv("HST_FALCON_FIRMWARE");
+}
+
 TEST_F(FalconUsbDeviceTest, OpenErrorsAreSentencesForTheUser) {
+  ::unsetenv("HST_FALCON_FIRMWARE");
   std::string error;
   {
     FalconUsbEmulator emu;
@@ -337,6 +350,7 @@ TEST_F(FalconUsbDeviceTest, OpenErrorsAreSentencesForTheUser) {
     FalconUsbDevice dev(o, std::make_unique<FlakyTransport>(&emu));
     EXPECT_FALSE(dev.Open(&error));
     EXPECT_NE(error.find("--firmware"), std::string::npos) << error;
+    EXPECT_NE(error.find("HST_FALCON_FIRMWARE"), std::string::npos) << error;
     EXPECT_NE(error.find("does not ship"), std::string::npos) << error;
   }
   {

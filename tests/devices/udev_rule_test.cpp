@@ -4,8 +4,9 @@
 
 #include <cstdio>
 #include <fstream>
+#include <cctype>
+#include <cstring>
 #include <map>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -20,25 +21,57 @@ struct Token {
   std::string key, op, value;
 };
 
-// one rule line: comma-separated KEY OP "VALUE" tokens; false on a syntax error
+// one rule line: comma-separated KEY OP "VALUE" tokens (KEY may carry {attribute}); false on a
+// syntax error. Written by hand: GCC 12's <regex> trips -Wmaybe-uninitialized under ASan.
 bool ParseRule(const std::string& line, std::vector<Token>* tokens, std::string* error) {
-  static const std::regex token(R"re(\s*([A-Z_]+(?:\{[A-Za-z_]+\})?)\s*(==|!=|\+=|-=|:=|=)\s*"([^"]*)"\s*(,|$))re");
-  std::size_t pos = 0;
-  while (pos < line.size()) {
-    std::smatch m;
-    const std::string rest = line.substr(pos);
-    if (!std::regex_search(rest, m, token, std::regex_constants::match_continuous)) {
-      *error = "cannot parse at column " + std::to_string(pos + 1) + ": " + rest;
-      return false;
+  std::size_t i = 0;
+  const auto skip = [&] {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+  };
+  const auto fail = [&](const std::string& what) {
+    *error = what + " at column " + std::to_string(i + 1) + ": " + line;
+    return false;
+  };
+  for (;;) {
+    skip();
+    Token t;
+    while (i < line.size() && (std::isupper(static_cast<unsigned char>(line[i])) || line[i] == '_')) t.key += line[i++];
+    if (t.key.empty()) return fail("expected a key");
+    if (i < line.size() && line[i] == '{') {
+      const std::size_t close = line.find('}', i);
+      if (close == std::string::npos) return fail("unclosed {");
+      t.key += line.substr(i, close - i + 1);
+      i = close + 1;
     }
-    tokens->push_back({m[1], m[2], m[3]});
-    pos += static_cast<std::size_t>(m.length(0));
-    if (m[4] == "" && pos < line.size()) {
-      *error = "text after the last token";
-      return false;
+    skip();
+    for (const char* op : {"==", "!=", "+=", "-=", ":=", "="}) {
+      if (line.compare(i, std::strlen(op), op) == 0) {
+        t.op = op;
+        i += std::strlen(op);
+        break;
+      }
     }
+    if (t.op.empty()) return fail("expected an operator");
+    skip();
+    if (i >= line.size() || line[i] != '"') return fail("expected a quoted value");
+    const std::size_t end = line.find('"', i + 1);
+    if (end == std::string::npos) return fail("unterminated value");
+    t.value = line.substr(i + 1, end - i - 1);
+    i = end + 1;
+    tokens->push_back(t);
+    skip();
+    if (i == line.size()) return true;
+    if (line[i] != ',') return fail("expected ',' between tokens");
+    ++i;
   }
-  return !tokens->empty();
+}
+
+bool IsOctalMode(const std::string& s) {
+  if (s.size() != 4 || s[0] != '0') return false;
+  for (char c : s) {
+    if (c < '0' || c > '7') return false;
+  }
+  return true;
 }
 
 std::vector<std::string> RuleLines() {
@@ -81,7 +114,7 @@ TEST(UdevRule, MatchesTheFalconAndGrantsAccess) {
   expect("GROUP", "=", "plugdev");
   expect("TAG", "+=", "uaccess");
   ASSERT_EQ(by_key.count("MODE"), 1u);
-  EXPECT_TRUE(std::regex_match(by_key["MODE"].value, std::regex("0[0-7]{3}"))) << by_key["MODE"].value;
+  EXPECT_TRUE(IsOctalMode(by_key["MODE"].value)) << by_key["MODE"].value;
   const int mode = std::stoi(by_key["MODE"].value, nullptr, 8);
   EXPECT_EQ(mode & 0060, 0060) << "the group must read and write";
   EXPECT_EQ(mode & 0002, 0) << "not world-writable";
@@ -94,7 +127,10 @@ TEST(UdevRule, MatchesTheFalconAndGrantsAccess) {
 
 TEST(UdevRule, RunsBeforeUaccessIsApplied) {
   const std::string name = kRulePath.substr(kRulePath.find_last_of('/') + 1);
-  ASSERT_TRUE(std::regex_match(name, std::regex(R"(\d\d-[a-z0-9-]+\.rules)"))) << name;
+  ASSERT_GT(name.size(), 9u);
+  ASSERT_TRUE(std::isdigit(static_cast<unsigned char>(name[0])) && std::isdigit(static_cast<unsigned char>(name[1])) &&
+              name[2] == '-' && name.ends_with(".rules"))
+      << name;
   EXPECT_LT(std::stoi(name.substr(0, 2)), 73);
 }
 
