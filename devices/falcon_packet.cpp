@@ -144,6 +144,7 @@ FalconPacketCheck CheckReportPrefix(std::span<const std::uint8_t> bytes) {
 void FalconStreamDecoder::Feed(std::span<const std::uint8_t> bytes) {
   std::size_t n = bytes.size();
   const std::uint8_t* data = bytes.data();
+  if (n == 0) return;  // an empty span may carry a null pointer
   // a read larger than the whole buffer: only its tail can still matter
   if (n > kCapacity) {
     const std::size_t drop = n - kCapacity;

@@ -91,7 +91,7 @@ class ScriptedUsbTransport : public UsbTransport {
     if (!Take(Kind::kWrite, &s)) return kUsbErrorIo;
     if (timeout_ms == 0) Fail("bulk write without a timeout");
     const bool same_length = static_cast<std::size_t>(length) == s.bytes.size();
-    if (!same_length || (!s.any_bytes && std::memcmp(data, s.bytes.data(), s.bytes.size()) != 0)) {
+    if (!same_length || (!s.any_bytes && !s.bytes.empty() && std::memcmp(data, s.bytes.data(), s.bytes.size()) != 0)) {
       Fail("write of " + std::to_string(length) + " bytes differs from the script (step " + std::to_string(consumed_) + ")");
     }
     written_.emplace_back(data, data + length);
@@ -104,7 +104,7 @@ class ScriptedUsbTransport : public UsbTransport {
     if (!Take(Kind::kRead, &s)) return kUsbErrorIo;
     if (timeout_ms == 0) Fail("bulk read without a timeout");
     const int n = std::min(capacity, static_cast<int>(s.bytes.size()));
-    std::memcpy(data, s.bytes.data(), static_cast<std::size_t>(n));
+    if (n > 0) std::memcpy(data, s.bytes.data(), static_cast<std::size_t>(n));
     *transferred = n;
     return s.status;
   }
