@@ -1,6 +1,14 @@
 // skilltrainer-cli falcon encode | decode | ik | fk | torque: the real-Falcon backend's packet
 // codec and kinematics, piece by piece, so they can be checked without a device (and compared
 // with libnifalcon with --frame nifalcon).
+//
+// Index of this file:
+//   [SECTION] helpers
+//   [SECTION] falcon encode
+//   [SECTION] falcon decode
+//   [SECTION] falcon ik / fk / torque
+//   [SECTION] shared helpers (falcon_cli.h)
+//   [SECTION] registration
 #include <Eigen/LU>
 #include <cctype>
 #include <cmath>
@@ -25,7 +33,7 @@ namespace {
 constexpr double kDegPerRad = 57.29577951308232;
 
 // ---------------------------------------------------------------------------------------------
-// helpers
+// [SECTION] helpers
 
 std::vector<std::string> Split(const std::string& text, char sep) {
   std::vector<std::string> parts;
@@ -129,7 +137,7 @@ Eigen::Matrix3d JacobianAt(const Eigen::Vector3d& p_N, const std::string& where)
 }
 
 // ---------------------------------------------------------------------------------------------
-// falcon encode
+// [SECTION] falcon encode
 
 struct EncodeArgs {
   std::string commands, torques, forces, at, leds, frame = "project";
@@ -193,7 +201,7 @@ void RunEncode(const EncodeArgs& a) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// falcon decode
+// [SECTION] falcon decode
 
 struct DecodeArgs {
   std::vector<std::string> hex;
@@ -315,7 +323,7 @@ void RunDecode(const DecodeArgs& a) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// falcon ik / fk / torque
+// [SECTION] falcon ik / fk / torque
 
 struct KinematicsArgs {
   std::string position, encoders, force, guess, frame = "project";
@@ -437,7 +445,7 @@ void RunTorque(const KinematicsArgs& a) {
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
-// shared helpers (falcon_cli.h)
+// [SECTION] shared helpers (falcon_cli.h)
 
 Frame ParseFrame(const std::string& text) {
   if (text == "project") return Frame::kProject;
@@ -529,6 +537,9 @@ std::string Format(const Eigen::Vector3d& v, int decimals) {
 void PrintJson(const nlohmann::json& j) { std::printf("%s\n", j.dump(2).c_str()); }
 
 }  // namespace falcon
+
+// ---------------------------------------------------------------------------------------------
+// [SECTION] registration
 
 void RegisterFalconCommands(CLI::App& app) {
   using namespace falcon;
