@@ -21,5 +21,7 @@ void RegisterReproduceCommands(CLI::App& app);
 void RegisterSequenceCommands(CLI::App& app);
 // gesture perform | show (app/cli/gesture_commands.cpp)
 void RegisterGestureCommands(CLI::App& app);
+// falcon encode | decode | ik | fk | torque | probe | bringup (app/cli/falcon_commands.cpp)
+void RegisterFalconCommands(CLI::App& app);
 
 }  // namespace hst::cli

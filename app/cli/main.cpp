@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   hst::cli::RegisterReproduceCommands(app);
   hst::cli::RegisterSequenceCommands(app);
   hst::cli::RegisterGestureCommands(app);
+  hst::cli::RegisterFalconCommands(app);
 
   try {
     app.parse(argc, argv);
