@@ -5,13 +5,16 @@
 // is the workspace centre, x toward the user, y to the user's right, z up; velocities m/s;
 // forces N applied by the device on the grip (and so on the hand).
 //
-// Threading: Open/Close from the application thread; Read/WriteForce from the servo thread only,
-// once per tick, and they must not allocate, lock or log (the servo loop calls them at 1 kHz).
+// Threading: Open/Close from the application thread; BeginTick/Read/WriteForce and
+// ApplyOperatorCommand from the servo thread only, once per tick, and they must not allocate,
+// lock or log (the servo loop calls them at 1 kHz).
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
+
+#include "devices/operator_command.h"
 
 namespace hst::dev {
 
@@ -54,10 +57,19 @@ class HapticDevice {
 
   virtual DeviceSpec Spec() const = 0;
 
-  // sample the device; false when no fresh sample could be read (state->health says why)
+  // called by the servo loop at the start of every tick, before Read, with the loop's time in
+  // seconds since it started (virtual or real): a simulated device advances its physics to it;
+  // a real device has its own clock and ignores it
+  virtual void BeginTick(double /*now_s*/) {}
+  // sample the device; false when no fresh sample could be read: *state then keeps the last
+  // sample and state->health says whether the device is lost
   virtual bool Read(DeviceState* state) = 0;
-  // command the force on the grip, device frame, N; the servo loop has already made it safe
+  // command the force on the grip, device frame, N; the servo loop has already made it safe;
+  // the force holds until the next WriteForce
   virtual void WriteForce(const Eigen::Vector3d& f_D_N) = 0;
+
+  // a command for the simulated person holding the grip (simulated devices only)
+  virtual void ApplyOperatorCommand(const OperatorCommand& /*command*/) {}
 };
 
 }  // namespace hst::dev
