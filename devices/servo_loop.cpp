@@ -199,7 +199,9 @@ bool ServoLoop::SetTrajectory(core::ReferenceTrajectory trajectory) {
 
 bool ServoLoop::Latest(ServoSnapshot* snapshot) {
   CollectRetired();
-  return latest_.Take(snapshot);
+  const bool fresh = latest_.Take(&taken_);
+  *snapshot = taken_;
+  return fresh;
 }
 
 std::size_t ServoLoop::DrainSnapshots(std::vector<ServoSnapshot>* out) {
@@ -296,6 +298,7 @@ void ServoLoop::Tick(double t_s, double lateness_s, bool overrun) {
   ++tick_;
   statistics_.OnTick(t_s, overrun);
 
+  const bool was_faulted = safety_.faulted();
   ServoCommand command;
   for (int i = 0; i < kMaxCommandsPerTick && commands_.Pop(&command); ++i) ApplyCommand(command, t_s);
 
@@ -326,7 +329,6 @@ void ServoLoop::Tick(double t_s, double lateness_s, bool overrun) {
   input.sample_fresh = fresh;
   input.effect_threw = threw;
   input.setpoint_age_s = setpoint_active_ ? t_s - setpoint_stamp_s_ : -1.0;
-  const bool was_faulted = safety_.faulted();
   const Eigen::Vector3d f_cmd = safety_.Apply(input);
   device_.WriteForce(f_cmd);
 

@@ -87,7 +87,8 @@ class ServoLoop {
   bool Send(const ServoCommand& command);
   // hand a trajectory to the loop (kSetTrajectory); false when the queue is full
   bool SetTrajectory(core::ReferenceTrajectory trajectory);
-  // the most recent snapshot; false when no tick has happened since the last call
+  // the most recent snapshot (default-constructed before the first tick); true when it is newer
+  // than the one the previous call returned
   bool Latest(ServoSnapshot* snapshot);
   // every snapshot since the last call, oldest first (appended to *out); returns how many. The
   // history ring holds snapshot_capacity ticks: a caller that drains less often loses the newest
@@ -121,6 +122,7 @@ class ServoLoop {
   SpscRing<ServoCommand> commands_;                          // UI -> loop
   SpscRing<ServoSnapshot> snapshots_;                        // loop -> UI: every tick (plots, logs)
   LatestValue<ServoSnapshot> latest_;                        // loop -> UI: the newest tick
+  ServoSnapshot taken_;                                      // UI side: the newest tick taken so far
   SpscRing<const core::ReferenceTrajectory*> retired_;       // loop -> UI: trajectories to free
 
   // servo-thread state
