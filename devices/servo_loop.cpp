@@ -163,6 +163,7 @@ double ServoLoop::SecondsSinceLastTick() const {
 void ServoLoop::ThreadMain() {
   const auto period_ns = static_cast<std::int64_t>(std::llround(config_.period_s * 1e9));
   const std::int64_t t0_ns = MonotonicNs();
+  start_time_ns_.store(t0_ns, std::memory_order_release);
   std::int64_t deadline_ns = t0_ns;
   while (!stop_requested_.load(std::memory_order_acquire)) {
     deadline_ns += period_ns;
@@ -172,7 +173,7 @@ void ServoLoop::ThreadMain() {
     const std::int64_t now_ns = MonotonicNs();
     const std::int64_t lateness_ns = now_ns - deadline_ns;
     const bool overrun = lateness_ns > period_ns;
-    Tick(static_cast<double>(now_ns - t0_ns) * 1e-9, static_cast<double>(lateness_ns) * 1e-9, overrun);
+    Tick(static_cast<double>(now_ns - t0_ns) * 1e-9, static_cast<double>(lateness_ns) * 1e-9, overrun, deadline_ns);
     last_tick_end_ns_.store(MonotonicNs(), std::memory_order_release);
     // after an overrun, restart the schedule from now instead of bursting to catch up
     if (overrun) deadline_ns = now_ns;
@@ -291,7 +292,7 @@ void ServoLoop::ApplyCommand(const ServoCommand& command, double t_s) {
   }
 }
 
-void ServoLoop::Tick(double t_s, double lateness_s, bool overrun) {
+void ServoLoop::Tick(double t_s, double lateness_s, bool overrun, std::int64_t deadline_ns) {
   const double dt_s = ticked_ ? t_s - t_s_ : config_.period_s;
   t_s_ = t_s;
   ticked_ = true;
@@ -321,6 +322,8 @@ void ServoLoop::Tick(double t_s, double lateness_s, bool overrun) {
     }
   }
 
+  // a stall inside this tick counts as lateness too
+  if (deadline_ns > 0) lateness_s = std::max(lateness_s, static_cast<double>(MonotonicNs() - deadline_ns) * 1e-9);
   SafetyInput input;
   input.t_s = t_s;
   input.f_D_N = f_request;

@@ -81,6 +81,8 @@ class ServoLoop {
   bool realtime_scheduling() const { return realtime_.load(std::memory_order_acquire); }
   // seconds of real time since the servo thread last finished a tick (a UI stall banner)
   double SecondsSinceLastTick() const;
+  // CLOCK_MONOTONIC (ns) of loop time zero in real time; 0 before Start (and in virtual time)
+  std::int64_t start_time_ns() const { return start_time_ns_.load(std::memory_order_acquire); }
 
   // -- the application side -----------------------------------------------------------------------
   // queue a command for the next tick; false when the queue is full (nothing sent)
@@ -100,7 +102,9 @@ class ServoLoop {
   double time_s() const { return t_s_; }  // loop time of the last tick (virtual time: same thread only)
 
  private:
-  void Tick(double t_s, double lateness_s, bool overrun);
+  // one tick at loop time t_s; in real time deadline_ns is its CLOCK_MONOTONIC deadline, so a
+  // stall inside the tick (a blocking read, a slow effect) is caught before the force is written
+  void Tick(double t_s, double lateness_s, bool overrun, std::int64_t deadline_ns = 0);
   void ApplyCommand(const ServoCommand& command, double t_s);
   void Cue(OperatorCue cue);
   void Retire(const core::ReferenceTrajectory* trajectory);
@@ -145,6 +149,7 @@ class ServoLoop {
   std::atomic<bool> stop_requested_{false};
   std::atomic<bool> realtime_{false};
   std::atomic<std::int64_t> last_tick_end_ns_{0};  // CLOCK_MONOTONIC of the last tick's end
+  std::atomic<std::int64_t> start_time_ns_{0};     // CLOCK_MONOTONIC of loop time zero
   // clang-format on
 };
 

@@ -24,6 +24,9 @@ endfunction()
 hst_add_test_program(hst_core_tests DIR core LIBS hst_core nlohmann_json::nlohmann_json LABELS core)
 if(TARGET hst_devices)
   hst_add_test_program(hst_devices_tests DIR devices LIBS hst_devices LABELS devices)
+  # tests that run real threads (servo thread, recorder writer, SPSC exchange): the tsan preset
+  # runs exactly the tests labelled `threads`
+  hst_add_test_program(hst_threads_tests DIR threads LIBS hst_devices LABELS threads)
 endif()
 hst_add_test_program(hst_cli_tests DIR cli LIBS hst_core nlohmann_json::nlohmann_json LABELS cli)
 
