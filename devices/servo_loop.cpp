@@ -162,15 +162,18 @@ double ServoLoop::SecondsSinceLastTick() const {
 
 void ServoLoop::ThreadMain() {
   const auto period_ns = static_cast<std::int64_t>(std::llround(config_.period_s * 1e9));
+  const double spin_s = std::clamp(config_.spin_before_deadline_s, 0.0, config_.period_s);
+  const auto spin_ns = static_cast<std::int64_t>(std::llround(spin_s * 1e9));
   const std::int64_t t0_ns = MonotonicNs();
   start_time_ns_.store(t0_ns, std::memory_order_release);
   std::int64_t deadline_ns = t0_ns;
   while (!stop_requested_.load(std::memory_order_acquire)) {
     deadline_ns += period_ns;
-    const timespec deadline = ToTimespec(deadline_ns);
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) {
+    const timespec wake = ToTimespec(deadline_ns - spin_ns);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr) == EINTR) {
     }
-    const std::int64_t now_ns = MonotonicNs();
+    std::int64_t now_ns = MonotonicNs();
+    while (spin_ns > 0 && now_ns < deadline_ns) now_ns = MonotonicNs();
     const std::int64_t lateness_ns = now_ns - deadline_ns;
     const bool overrun = lateness_ns > period_ns;
     Tick(static_cast<double>(now_ns - t0_ns) * 1e-9, static_cast<double>(lateness_ns) * 1e-9, overrun, deadline_ns);

@@ -48,6 +48,8 @@ struct ServoConfig {
   int realtime_priority = 80;            // SCHED_FIFO priority of the servo thread; 0 = don't ask
   bool lock_memory = false;              // mlockall(MCL_CURRENT | MCL_FUTURE) at Start
   int cpu = -1;                          // pin the servo thread to this CPU; -1 = anywhere
+  double spin_before_deadline_s = 0.0;   // sleep until this long before each deadline, then
+                                         // busy-wait: less wake-up jitter for that much CPU
   std::size_t command_capacity = 256;    // commands in flight
   std::size_t snapshot_capacity = 2048;  // history ring for DrainSnapshots (2 s at 1 kHz); 0 = none
 };

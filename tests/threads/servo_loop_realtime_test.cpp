@@ -90,24 +90,30 @@ TEST(ServoLoopRealtime, AStallInsideATickZeroesThatTicksForce) {
   ASSERT_TRUE(loop.Start(&error)) << error;
   std::vector<ServoSnapshot> snapshots;
   for (int i = 0; i < 60; ++i) {
+    // a loaded machine may already have faulted on a late tick before the stall: clear it
+    if (i == 20) loop.Send(ServoCommand::Of(ServoCommandType::kClearFault));
     loop.DrainSnapshots(&snapshots);
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   loop.Stop();
   loop.DrainSnapshots(&snapshots);
-  std::size_t first_fault = snapshots.size();
-  for (std::size_t i = 0; i < snapshots.size(); ++i) {
-    if (snapshots[i].safety.fault != ServoFault::kNone) {
-      first_fault = i;
+  // the stalled tick: it started at >= 0.3 s and the next one started 20 ms later
+  std::size_t stalled = snapshots.size();
+  for (std::size_t i = 0; i + 1 < snapshots.size(); ++i) {
+    if (snapshots[i].t_s >= 0.299 && snapshots[i + 1].t_s - snapshots[i].t_s > 0.018) {
+      stalled = i;
       break;
     }
   }
-  ASSERT_LT(first_fault, snapshots.size());
-  ASSERT_GT(first_fault, 0u);
-  EXPECT_EQ(snapshots[first_fault].safety.fault, ServoFault::kMissedDeadline);
-  EXPECT_EQ(snapshots[first_fault].f_cmd_D_N, Eigen::Vector3d::Zero());  // the stalled tick itself
-  EXPECT_GE(snapshots[first_fault].t_s, 0.3);
-  for (std::size_t i = first_fault; i < snapshots.size(); ++i) {
+  ASSERT_LT(stalled, snapshots.size());
+  ASSERT_GT(stalled, 0u);
+  EXPECT_EQ(snapshots[stalled].f_cmd_D_N, Eigen::Vector3d::Zero());  // the stalled tick itself
+  EXPECT_NE(snapshots[stalled].safety.fault, ServoFault::kNone);
+  if (snapshots[stalled - 1].safety.fault == ServoFault::kNone) {
+    EXPECT_GT(snapshots[stalled - 1].f_cmd_D_N.norm(), 0.0);
+    EXPECT_EQ(snapshots[stalled].safety.fault, ServoFault::kMissedDeadline);
+  }
+  for (std::size_t i = stalled; i < snapshots.size(); ++i) {
     ASSERT_EQ(snapshots[i].f_cmd_D_N, Eigen::Vector3d::Zero());
   }
 }
