@@ -36,7 +36,9 @@ TEST(GmrReference, IsTheConditionalMeanWithItsCovarianceAsTheTube) {
         m.means.row(0).tail(3).transpose() + s_oi / 0.25 * (input - 1.0);
     const ReferencePoint p = r.At(input - 0.5);
     EXPECT_LT((p.p_m - expected).norm(), 1e-12) << input;
-    if (input > 0.5 && input < 2.0) EXPECT_LT((p.v_m_per_s - s_oi / 0.25).norm(), 1e-9) << input;
+    if (input > 0.5 && input < 2.0) {
+      EXPECT_LT((p.v_m_per_s - s_oi / 0.25).norm(), 1e-9) << input;
+    }
     EXPECT_LT((p.covariance_m2 - expected_cov).cwiseAbs().maxCoeff(), 1e-15);
   }
 }
