@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/gmr_reference.h"
 #include "devices/simulated_falcon.h"
 
 namespace hst::dev {
@@ -355,8 +356,9 @@ TEST(ServoLoop, VirtualTimeIsDeterministic) {
   }
 }
 
-// property: over random trajectories, gains (far beyond sane), options and injected faults, the
-// force written to the device never exceeds the user cap, the device limit or the ramp
+// property: over random skill models and trajectories, gains (far beyond sane), options and
+// injected faults, the force written to the device never exceeds the user cap, the device limit
+// or the ramp
 TEST(ServoLoop, ForceNeverExceedsTheLimitOverRandomisedRuns) {
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -378,16 +380,31 @@ TEST(ServoLoop, ForceNeverExceedsTheLimitOverRandomisedRuns) {
     if (u(rng) < 0.3) wild.throw_at_s = 1.0 + 2.0 * u(rng);
     if (u(rng) < 0.3) wild.nan_at_s = 1.0 + 2.0 * u(rng);
     loop.AddEffect(&wild);
-    // a random path with a random tube, possibly outside the workspace
+    // a random path with a random tube, possibly outside the workspace: the GMR of a random skill
+    // model (odd runs) or random samples (even runs)
     const int n = 5 + static_cast<int>(40 * u(rng));
-    Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(n, 0.0, 0.5 + 3.0 * u(rng));
     Eigen::MatrixXd p(n, 3);
-    std::vector<Eigen::Matrix3d> cov;
-    for (int i = 0; i < n; ++i) {
-      p.row(i) << (u(rng) - 0.5) * 0.14, (u(rng) - 0.5) * 0.14, (u(rng) - 0.5) * 0.14;
-      cov.push_back(Eigen::Matrix3d::Identity() * std::pow(0.01 * u(rng), 2));
+    if (run % 2 == 1) {
+      core::GaussianMixture model;
+      const int k = 1 + static_cast<int>(6 * u(rng));
+      model.weights = Eigen::VectorXd::Constant(k, 1.0 / k);
+      model.means.resize(k, 4);
+      for (int c = 0; c < k; ++c) {
+        model.means.row(c) << 3.0 * u(rng), (u(rng) - 0.5) * 0.14, (u(rng) - 0.5) * 0.14, (u(rng) - 0.5) * 0.14;
+        Eigen::Matrix4d a = Eigen::Matrix4d::Random() * 0.05;
+        model.covariances.push_back(a * a.transpose() + Eigen::Matrix4d::Identity() * 1e-5);
+      }
+      loop.SetTrajectory(core::ReferenceFromGmr(model, 0.0, 0.5 + 3.0 * u(rng)));
+      p.row(0) = model.means.row(0).tail(3);
+    } else {
+      Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(n, 0.0, 0.5 + 3.0 * u(rng));
+      std::vector<Eigen::Matrix3d> cov;
+      for (int i = 0; i < n; ++i) {
+        p.row(i) << (u(rng) - 0.5) * 0.14, (u(rng) - 0.5) * 0.14, (u(rng) - 0.5) * 0.14;
+        cov.push_back(Eigen::Matrix3d::Identity() * std::pow(0.01 * u(rng), 2));
+      }
+      loop.SetTrajectory(core::ReferenceTrajectory::FromSamples(t, p, cov));
     }
-    loop.SetTrajectory(core::ReferenceTrajectory::FromSamples(t, p, cov));
     core::GuidanceOptions g;
     g.gains.kp_N_per_m = 10000.0 * u(rng);
     g.gains.kd_Ns_per_m = 100.0 * u(rng);
