@@ -31,3 +31,14 @@ find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco
 
 # the hand-spinning physics
 find_package(mujoco 2.2 REQUIRED)
+# Debian 12's mujocoTargets.cmake lists /usr/include/libqhull_r/ (a build-time dependency that
+# libmujoco-dev neither installs nor needs in its public headers); CMake refuses a target with
+# a missing include folder, so keep only the folders that exist
+get_target_property(hst_mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+set(hst_mujoco_existing "")
+foreach(dir IN LISTS hst_mujoco_includes)
+  if(EXISTS "${dir}")
+    list(APPEND hst_mujoco_existing "${dir}")
+  endif()
+endforeach()
+set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${hst_mujoco_existing}")

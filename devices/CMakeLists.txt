@@ -7,3 +7,6 @@ if(hst_devices_sources)
   target_link_libraries(hst_devices PUBLIC hst_core PRIVATE PkgConfig::LIBUSB)
   hst_target_defaults(hst_devices)
 endif()
+
+# the hand-spinning experiment (MuJoCo + OpenCV), its own target
+add_subdirectory(spinning)

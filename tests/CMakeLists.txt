@@ -25,6 +25,13 @@ hst_add_test_program(hst_core_tests DIR core LIBS hst_core nlohmann_json::nlohma
 if(TARGET hst_devices)
   hst_add_test_program(hst_devices_tests DIR devices LIBS hst_devices LABELS devices)
 endif()
+# the hand-spinning experiment on MuJoCo; the rendering tests make their own OSMesa context
+if(TARGET hst_spin)
+  hst_add_test_program(hst_spin_tests DIR spinning LIBS hst_spin PkgConfig::OSMESA LABELS spinning)
+  if(TARGET hst_spin_tests)
+    target_sources(hst_spin_tests PRIVATE ${PROJECT_SOURCE_DIR}/app/osmesa_context.cpp)
+  endif()
+endif()
 hst_add_test_program(hst_cli_tests DIR cli LIBS hst_core nlohmann_json::nlohmann_json LABELS cli)
 
 if(HST_BUILD_BENCHMARKS)
