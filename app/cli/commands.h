@@ -15,4 +15,7 @@ constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitBadInput = 3;
 
+// skilltrainer-cli spin demos|run|catch|ilc|gaiting|study|marker (app/cli/spin_commands.cpp)
+void RegisterSpinCommands(CLI::App& app);
+
 }  // namespace hst::cli

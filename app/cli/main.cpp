@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Haptic Skill Trainer command line: learn, reproduce and score hand-movement skills"};
   app.set_version_flag("--version", "skilltrainer-cli 0.1.0");
   app.require_subcommand(0, 1);
+  hst::cli::RegisterSpinCommands(app);
 
   try {
     app.parse(argc, argv);

@@ -140,6 +140,7 @@ TrialResult RunTrial(SpinModel& model, const core::SpinParams& params, core::Han
     } else {
       ++still_steps;
     }
+    if (setup.on_step) setup.on_step(step, model);
     if (!model.Step()) out.stable = false;
     const bool settled = still_steps >= settle_steps;
     if (settled && ((setup.stop_when_settled && task.finished()) ||

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 
 #include "core/spin_controller.h"
 #include "core/spin_params.h"
@@ -24,6 +25,8 @@ struct TrialSetup {
   VisionBackend* vision = nullptr;      // the camera; nullptr: none
   double target_deg = 0.0;              // phi_d, for the outcome's error
   bool record_trace = true;             // keep the 1 kHz trace (else only the outcome)
+  // called at every control step before the physics step (snapshots for figures); optional
+  std::function<void(long step, SpinModel& model)> on_step;
 };
 
 struct TrialResult {
