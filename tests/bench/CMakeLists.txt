@@ -17,3 +17,16 @@ if(TARGET spin_bench)
   target_sources(spin_bench PRIVATE ${PROJECT_SOURCE_DIR}/app/osmesa_context.cpp)
   target_link_libraries(spin_bench PRIVATE hst_spin PkgConfig::OSMESA)
 endif()
+
+# em_compare: not a benchmark program; the project's side of compare_sklearn.py (reads a data
+# CSV and an initial mixture, runs EM, prints JSON)
+add_executable(em_compare em_compare.cpp)
+target_include_directories(em_compare PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(em_compare PRIVATE hst_core nlohmann_json::nlohmann_json)
+hst_target_defaults(em_compare)
+
+# the C++ side of compare_numpy_hmm.py (a plain program, not a Google Benchmark one)
+add_executable(hmm_compare_driver hmm_compare_driver.cpp)
+target_include_directories(hmm_compare_driver PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(hmm_compare_driver PRIVATE hst_core nlohmann_json::nlohmann_json)
+hst_target_defaults(hmm_compare_driver)
