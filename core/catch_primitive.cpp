@@ -9,21 +9,21 @@
 namespace hst::core {
 
 CatchPrimitive::CatchPrimitive(const HandGeometry& hand, const SpinParams& params, double t0_s,
-                               const HandJoints& q_start)
+                               const HandJoints& q_start, const HandJoints& qdot_start)
     : params_(params.catching), touch_threshold_N_(params.touch_threshold_N), t0_s_(t0_s) {
   contact_s_[0] = contact_s_[1] = std::numeric_limits<double>::quiet_NaN();
-  std::array<double, 2> theta{}, rho{};
-  for (int f = 0; f < 2; ++f) {
-    theta[f] = PolarAngle(hand, TipPosition(hand, q_start, f));
-    rho[f] = hand.contact_radius_m() - params_.close_depth_m;
-  }
+  // the catch-ready angles: finger 1 on the left, finger 2 on the right, turned ccw
+  const double off = params.expert.catch_offset_deg * M_PI / 180.0;
+  const std::array<double, 2> theta{M_PI + off, off};
+  std::array<double, 2> rho{};
+  for (int f = 0; f < 2; ++f) rho[f] = hand.contact_radius_m() - params_.close_depth_m;
   HandJoints q_closed = q_start;
   const bool reachable = HandInverseKinematics(hand, rho, theta, &q_closed);
   HST_ASSERT(reachable && "the catch pose must be reachable from the catch-ready pose");
   // the shortest way round for each joint (IK returns angles in (-pi, pi])
   for (int j = 0; j < 4; ++j) {
     q_closed(j) += 2.0 * M_PI * std::round((q_start(j) - q_closed(j)) / (2.0 * M_PI));
-    close_[j] = QuinticSegment(q_start(j), 0, 0, q_closed(j), 0, 0, params_.close_time_s);
+    close_[j] = QuinticSegment(q_start(j), qdot_start(j), 0, q_closed(j), 0, 0, params_.close_time_s);
   }
 }
 

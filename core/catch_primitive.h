@@ -20,10 +20,12 @@ namespace hst::core {
 
 class CatchPrimitive {
  public:
-  // start closing at t0 from the reference pose q_start (at rest) towards the tips' current
-  // polar angles, close_depth inside the rim
+  // start closing at t0 from the reference the fingers were following (pose and rate: it may
+  // still be returning) to the tips at the catch-ready angles, close_depth inside the rim; a
+  // quintic that matches the starting rate keeps the torques smooth, so the catch may fire
+  // before the return is over
   CatchPrimitive(const HandGeometry& hand, const SpinParams& params, double t0_s,
-                 const HandJoints& q_start);
+                 const HandJoints& q_start, const HandJoints& qdot_start);
 
   HandReference Step(const HandSensors& sensors);
   bool holding() const { return frozen_[0] && frozen_[1]; }

@@ -100,11 +100,11 @@ HandReference SpinTask::Step(const HandSensors& sensors, const VisionFrame* fram
   }
   phase_ = MotionPhase(t);
 
-  // eq. 5.1, armed only once the fingers are back: a catch fired while they are still
-  // returning demands 7-16 N m and misses
-  if (trigger_ && t >= motion_.timeline.return_end_s && trigger_->ShouldFire(t)) {
+  // eq. 5.1, armed once the tips are clear of the disk; the catch starts from the returning
+  // fingers' own motion (a catch from rest towards a stale pose demanded 7-16 N m and missed)
+  if (trigger_ && t >= arm_time_s() && trigger_->ShouldFire(t)) {
     fire_time_s_ = t;
-    catch_.emplace(hand_, params_, t, ref.q_rad);
+    catch_.emplace(hand_, params_, t, ref.q_rad, ref.qdot_rad_per_s);
     ref = catch_->Step(sensors);
     phase_ = HandPhase::kCatch;
   }

@@ -70,8 +70,8 @@ struct CatchPlan {
 // clang-format on
 
 // The spinning task: follows a reference profile (grasp, wind-up, spin, release, return), then,
-// when a catch is planned, arms the eq. 5.1 trigger once the fingers are back in the catch-ready
-// pose and runs the catch primitive when it fires.
+// when a catch is planned, arms the eq. 5.1 trigger once the tips are clear of the disk and runs
+// the catch primitive when it fires.
 class SpinTask : public HandTask {
  public:
   // gate_squeeze_on_touch: the scripted expert only pushes after feeling contact; a learned
@@ -88,6 +88,8 @@ class SpinTask : public HandTask {
   const CatchTrigger* trigger() const { return trigger_ ? &*trigger_ : nullptr; }
   // when the catch fired; NaN when it has not
   double fire_time_s() const { return fire_time_s_; }
+  // from when the catch may fire: the tips have let go of the disk (return start) and cleared it
+  double arm_time_s() const { return motion_.timeline.return_start_s + params_.catching.arm_after_release_s; }
 
  private:
   HandPhase MotionPhase(double t_s) const;

@@ -65,6 +65,7 @@ struct VisionParams {
 struct CatchParams {
   double vision_delay_s = 0.08;         // T_v in eq. 5.1
   double close_time_s = 0.12;           // closing move duration
+  double arm_after_release_s = 0.06;    // the trigger is armed this long after the tips let go
   double close_depth_m = 0.002;         // closing target inside the rim
   double squeeze_N = 10.0;              // normal force ramped in after each tip touches
   double squeeze_ramp_s = 0.02;

@@ -63,32 +63,34 @@ TEST(ControlTorques, SaturatesAtTheMotorLimitAndScalesDamping) {
   EXPECT_NEAR(ControlTorques(h, g, At(0, q), ref)(2), 6.0 * g.kd_Nm_s_per_rad, 1e-12);
 }
 
-TEST(SpinTask, WalksThroughThePhasesAndCatchesOnlyAfterTheReturn) {
+TEST(SpinTask, WalksThroughThePhasesAndCatchesOnlyOnceTheTipsAreClear) {
   const HandGeometry h = Hand();
   const SpinParams p;
   const ReferenceProfile plan = PlanExpertMotion(h, p, NominalExpertStyle(p));
   const SpinTimeline& tl = plan.timeline;
-  // a frame that predicts a trigger long before the fingers are back must wait for them
+  // a frame that predicts a trigger before the tips have let go must wait for them
   SpinTask task(h, p, plan, true, CatchPlan{30 * kDeg, 0.12});
+  EXPECT_NEAR(task.arm_time_s(), tl.return_start_s + p.catching.arm_after_release_s, 1e-12);
   struct Probe { double t; HandPhase phase; };
   for (const Probe& pr : {Probe{0.1, HandPhase::kOpen}, Probe{0.3, HandPhase::kGrasp},
                           Probe{1.0, HandPhase::kWindUp}, Probe{1.9, HandPhase::kSpin},
-                          Probe{2.07, HandPhase::kRelease}, Probe{2.2, HandPhase::kFreeRotation}}) {
+                          Probe{2.07, HandPhase::kRelease}, Probe{2.1, HandPhase::kFreeRotation}}) {
     task.Step(At(pr.t, plan.At(pr.t).q_rad), nullptr);
     EXPECT_EQ(task.phase(), pr.phase) << "t = " << pr.t;
   }
   VisionFrame f;
-  f.capture_time_s = 2.10;
-  f.delivery_time_s = 2.18;
+  f.capture_time_s = 2.05;
+  f.delivery_time_s = 2.13;
   f.angle_rad = 20 * kDeg;  // already past the 30 - 209 * 0.2 = -12 deg threshold
   f.detected = true;
-  task.Step(At(2.18, plan.At(2.18).q_rad), &f);
+  task.Step(At(2.13, plan.At(2.13).q_rad), &f);
   EXPECT_EQ(task.phase(), HandPhase::kFreeRotation);
   EXPECT_TRUE(std::isnan(task.fire_time_s()));
-  // armed at the end of the return: fires at once (late), and the catch starts closing
-  task.Step(At(tl.return_end_s, plan.At(tl.return_end_s).q_rad), nullptr);
+  // armed once the tips are clear: fires at once (late), and the catch starts closing
+  const double arm = task.arm_time_s();
+  task.Step(At(arm, plan.At(arm).q_rad), nullptr);
   EXPECT_EQ(task.phase(), HandPhase::kCatch);
-  EXPECT_NEAR(task.fire_time_s(), tl.return_end_s, 1e-12);
+  EXPECT_NEAR(task.fire_time_s(), arm, 1e-12);
   EXPECT_FALSE(task.finished());
 }
 
