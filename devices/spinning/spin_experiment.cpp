@@ -27,7 +27,6 @@ const std::vector<std::string>& DemoChannels() {
 DemoRecording RecordDemonstrations(SpinModel& model, const core::SpinParams& params, int M,
                                    std::uint64_t seed) {
   DemoRecording rec;
-  rec.demos.input_name = "t";
   rec.demos.channels = DemoChannels();
   core::SpinRandom styles(seed);
   for (int m = 0; m < M; ++m) {
