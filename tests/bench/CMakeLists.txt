@@ -12,6 +12,12 @@ foreach(source ${bench_sources})
   hst_target_defaults(${name})
 endforeach()
 
+# the hand-spinning benchmark renders through MuJoCo, so it links OSMesa (and makes its context)
+if(TARGET spin_bench)
+  target_sources(spin_bench PRIVATE ${PROJECT_SOURCE_DIR}/app/osmesa_context.cpp)
+  target_link_libraries(spin_bench PRIVATE hst_spin PkgConfig::OSMESA)
+endif()
+
 # em_compare: not a benchmark program; the project's side of compare_sklearn.py (reads a data
 # CSV and an initial mixture, runs EM, prints JSON)
 add_executable(em_compare em_compare.cpp)
