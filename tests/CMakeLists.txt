@@ -25,6 +25,9 @@ hst_add_test_program(hst_core_tests DIR core LIBS hst_core nlohmann_json::nlohma
 if(TARGET hst_devices)
   hst_add_test_program(hst_devices_tests DIR devices LIBS hst_devices LABELS devices)
 endif()
+# UI logic without GL (imgui + stb only, no renderer): widgets clicked by automation name, plot math,
+# camera and mesh geometry
+hst_add_test_program(hst_ui_tests DIR ui LIBS hst_ui LABELS ui)
 hst_add_test_program(hst_cli_tests DIR cli LIBS hst_core nlohmann_json::nlohmann_json LABELS cli)
 
 if(HST_BUILD_BENCHMARKS)
