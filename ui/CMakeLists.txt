@@ -11,3 +11,6 @@ if(TARGET hst_devices)
 endif()
 target_compile_definitions(hst_ui PRIVATE HST_DEFAULT_FONT="/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")
 hst_target_defaults(hst_ui)
+# panels configure widgets with designated initializers (plot::Begin("##bic", size, {.x = {...}}));
+# GCC 12 wrongly reports omitted class-type members there as missing (GCC PR 96868, fixed in 13)
+target_compile_options(hst_ui PUBLIC -Wno-missing-field-initializers)

@@ -215,6 +215,58 @@ std::vector<int> DecimateMinMax(const double* xs, const double* ys, int n, Range
   return out;
 }
 
+BandPoints DecimateBand(const double* xs, const double* lo, const double* hi, int n, Range r, int columns) {
+  BandPoints out;
+  columns = std::max(1, columns);
+  r = Widen(r);
+  const auto keep = [&](double x, double l, double h) {
+    out.x.push_back(x);
+    out.lo.push_back(l);
+    out.hi.push_back(h);
+  };
+  const auto finite = [&](int i) { return std::isfinite(xs[i]) && std::isfinite(lo[i]) && std::isfinite(hi[i]); };
+  if (n <= 2 * columns) {
+    for (int i = 0; i < n; ++i)
+      if (finite(i)) keep(xs[i], lo[i], hi[i]);
+    return out;
+  }
+  int bucket = -1, count = 0;
+  double sum_x = 0, min_lo = 0, max_hi = 0;
+  const auto flush = [&] {
+    if (count > 0) keep(sum_x / count, min_lo, max_hi);
+    count = 0;
+    sum_x = 0;
+  };
+  int after = -1;
+  for (int i = 0; i < n; ++i) {
+    if (!finite(i)) continue;
+    if (xs[i] < r.lo) {
+      // only the last sample left of the range matters: restart with it
+      out = BandPoints{};
+      keep(xs[i], lo[i], hi[i]);
+      continue;
+    }
+    if (xs[i] > r.hi) {
+      after = i;
+      break;
+    }
+    const int b = std::min(columns - 1, static_cast<int>((xs[i] - r.lo) / r.span() * columns));
+    if (b != bucket) {
+      flush();
+      bucket = b;
+      min_lo = lo[i];
+      max_hi = hi[i];
+    }
+    sum_x += xs[i];
+    min_lo = std::min(min_lo, lo[i]);
+    max_hi = std::max(max_hi, hi[i]);
+    ++count;
+  }
+  flush();
+  if (after >= 0) keep(xs[after], lo[after], hi[after]);
+  return out;
+}
+
 int NearestIndex(const double* xs, int n, double x) {
   if (n <= 0) return -1;
   const double* it = std::lower_bound(xs, xs + n, x);

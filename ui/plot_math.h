@@ -74,6 +74,14 @@ double PixelToDataY(const Transform& t, float py);
 // Non-finite samples are dropped. xs must be ascending.
 std::vector<int> DecimateMinMax(const double* xs, const double* ys, int n, Range r, int columns);
 
+// the envelope of a shaded band for `columns` buckets over x range r: per bucket the lowest lo and
+// the highest hi at the bucket's mean x, so the drawn band never looks narrower than the data.
+// Short bands (n <= 2 * columns) pass through; non-finite samples are dropped; xs ascending.
+struct BandPoints {
+  std::vector<double> x, lo, hi;
+};
+BandPoints DecimateBand(const double* xs, const double* lo, const double* hi, int n, Range r, int columns);
+
 // index of the sample whose x is nearest to x (xs ascending), -1 when n == 0
 int NearestIndex(const double* xs, int n, double x);
 

@@ -197,3 +197,34 @@ TEST(NearestIndex, BinarySearchPicksTheCloserNeighbour) {
 
 }  // namespace
 }  // namespace hst::ui::plot
+
+namespace hst::ui::plot {
+namespace {
+
+TEST(DecimateBand, KeepsTheEnvelopePerColumn) {
+  const int n = 20000, columns = 50;
+  std::vector<double> x(n), lo(n), hi(n);
+  for (int i = 0; i < n; ++i) {
+    x[i] = i;
+    lo[i] = -1.0 - (i % 10) * 0.1;  // the band's width wobbles quickly
+    hi[i] = 1.0 + (i % 7) * 0.1;
+  }
+  const BandPoints b = DecimateBand(x.data(), lo.data(), hi.data(), n, {0, n - 1.0}, columns);
+  ASSERT_EQ(b.x.size(), static_cast<size_t>(columns));
+  for (size_t i = 0; i < b.x.size(); ++i) {
+    EXPECT_NEAR(b.lo[i], -1.9, 1e-12);
+    EXPECT_NEAR(b.hi[i], 1.6, 1e-12);
+    if (i > 0) {
+      EXPECT_GT(b.x[i], b.x[i - 1]);
+    }
+  }
+}
+
+TEST(DecimateBand, ShortBandsPassThroughWithoutNaN) {
+  const double x[] = {0, 1, 2}, lo[] = {0, kNaN, 0}, hi[] = {1, 1, 1};
+  const BandPoints b = DecimateBand(x, lo, hi, 3, {0, 2}, 10);
+  EXPECT_EQ(b.x, (std::vector<double>{0, 2}));
+}
+
+}  // namespace
+}  // namespace hst::ui::plot

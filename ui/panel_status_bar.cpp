@@ -1,0 +1,48 @@
+#include <imgui.h>
+
+#include <cstdio>
+
+#include "ui/panels.h"
+#include "ui/test_hooks.h"
+#include "ui/widget_plot.h"
+
+namespace hst::ui {
+
+namespace {
+
+ImVec4 SeverityColor(Severity s) {
+  switch (s) {
+    case Severity::kInfo: return ImGui::GetStyle().Colors[ImGuiCol_Text];
+    case Severity::kWarning: return ImGui::ColorConvertU32ToFloat4(plot::palette::kOrange);
+    case Severity::kError: return ImGui::ColorConvertU32ToFloat4(plot::palette::kVermillion);
+  }
+  return ImGui::GetStyle().Colors[ImGuiCol_Text];
+}
+
+}  // namespace
+
+Intents DrawStatusBar(const Snapshot& s) {
+  const StatusMessage& m = s.app.status;
+  ImGui::AlignTextToFramePadding();
+  if (m.text.empty()) ImGui::TextDisabled("Ready");
+  else ImGui::TextColored(SeverityColor(m.severity), "%s", m.text.c_str());
+  Expose("status.message");
+
+  // right-aligned: safety state, then the frame time (machine-dependent: masked in goldens)
+  char frame[32];
+  std::snprintf(frame, sizeof frame, "%5.1f ms/frame", s.app.frame_ms);
+  const char* forces = s.app.forces_enabled ? "forces on" : "forces OFF";
+  const float spacing = ImGui::GetStyle().ItemSpacing.x * 3;
+  const float w = ImGui::CalcTextSize(forces).x + spacing + ImGui::CalcTextSize(frame).x;
+  ImGui::SameLine(std::max(ImGui::GetCursorPosX(), ImGui::GetWindowContentRegionMax().x - w));
+  ImGui::TextColored(s.app.forces_enabled ? ImGui::GetStyle().Colors[ImGuiCol_TextDisabled]
+                                          : ImGui::ColorConvertU32ToFloat4(plot::palette::kVermillion),
+                     "%s", forces);
+  Expose("status.forces");
+  ImGui::SameLine(0, spacing);
+  ImGui::TextDisabled("%s", frame);
+  Expose("status.frame_time");
+  return {};
+}
+
+}  // namespace hst::ui
