@@ -1,9 +1,30 @@
-# executables. The GL rule: an executable links exactly one of OSMesa (headless) and libGL
-# (window); libraries of the project link neither.
-#   skilltrainer-cli   learning, devices, headless UI on OSMesa
+# executables. The GL rule: in one executable whichever of -lGL / -lOSMesa comes first owns gl*, so
+# an executable links exactly one of them and the libraries of the project link neither.
+#   skilltrainer       the window app: GLFW + OpenGL::GL (GLVND libGL), never OSMesa
+#   skilltrainer-cli   learning, devices, and the headless UI on OSMesa, never libGL
+#   hst_headless       the headless UI (OSMesa platform + host) for the CLI and the screenshot tests
+# tests/screens checks both rules on the built binaries with ldd.
+
+# compiled into both UI executables: the frame sequence, screenshots, --screen names; it calls
+# gl* and ImGui's OpenGL2 backend, resolved by whichever GL library the executable links
+set(hst_ui_host_sources
+  ${CMAKE_CURRENT_SOURCE_DIR}/ui_host.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/image_io.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ui_screens.cpp)
+
+add_library(hst_headless STATIC ${hst_ui_host_sources} platform_osmesa.cpp osmesa_context.cpp)
+target_include_directories(hst_headless PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hst_headless PUBLIC hst_ui PkgConfig::OSMESA)
+hst_target_defaults(hst_headless)
+
 file(GLOB hst_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(skilltrainer-cli ${hst_cli_sources} osmesa_context.cpp)
+add_executable(skilltrainer-cli ${hst_cli_sources})
 target_include_directories(skilltrainer-cli PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(skilltrainer-cli PRIVATE hst_core CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::OSMESA)
+target_link_libraries(skilltrainer-cli PRIVATE hst_core hst_headless CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(skilltrainer-cli PRIVATE HST_ASSETS_DIR="${HST_ASSETS_DIR}")
 hst_target_defaults(skilltrainer-cli)
+
+add_executable(skilltrainer main.cpp platform_glfw.cpp ${hst_ui_host_sources})
+target_include_directories(skilltrainer PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(skilltrainer PRIVATE hst_ui glfw OpenGL::GL CLI11::CLI11)
+hst_target_defaults(skilltrainer)

@@ -59,6 +59,7 @@ Intents App::DrawUi(const Snapshot& s) {
   ImGui::PopStyleColor();
   Expose(std::string("screen.") + ScreenName(s.app.screen));
 
+  ImGui::SetCursorPos(ImVec2(0, body_h));
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(std::floor(font * 0.6f), 0));
   ImGui::PushStyleColor(ImGuiCol_ChildBg, ImVec4(0.05f, 0.055f, 0.065f, 1.0f));
   ImGui::BeginChild("##status", ImVec2(io.DisplaySize.x, status_h), false,

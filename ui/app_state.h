@@ -51,7 +51,7 @@ struct AppState {
   long frame = 0;                            // frames completed
   bool forces_enabled = true;                // false after an emergency force-off, until re-enabled
   StatusMessage status;                      // latest message for the status bar
-  float frame_ms = 0.0f;                     // wall time of the previous frame, set by the host
+  float frame_ms = 0.0f;                     // mean wall time per frame over the last second, set by the host (0 = not yet)
   bool quit_requested = false;               // the window app closes after this frame
   GalleryState gallery;
 };

@@ -79,9 +79,11 @@ void TopViewPlot(const GalleryData& d, ImVec2 size) {
     const Eigen::Vector2d mean(d.gmm.means(k, 1), d.gmm.means(k, 0));
     const Eigen::Matrix2Xd e = core::EllipsePoints(mean * kMm, core::Marginal2(d.gmm.covariances[k], 1, 0) * kMm * kMm,
                                                    2.0, 48);
-    const std::vector<double> ex(e.row(0).data(), e.row(0).data() + e.cols());
-    std::vector<double> ey(static_cast<size_t>(e.cols()));
-    for (int i = 0; i < e.cols(); ++i) ey[i] = e(1, i);
+    std::vector<double> ex(static_cast<size_t>(e.cols())), ey(static_cast<size_t>(e.cols()));
+    for (int i = 0; i < e.cols(); ++i) {
+      ex[i] = e(0, i);
+      ey[i] = e(1, i);
+    }
     plot::Polygon("GMM 2σ", ex.data(), ey.data(), static_cast<int>(ex.size()),
                   {.role = plot::Role::kModel, .thickness = 1.0f});
     mx.push_back(mean.x() * kMm);
@@ -107,8 +109,9 @@ void BicPlot(const GalleryData& d, const GalleryState& g, ImVec2 size) {
   const double kx = k, ky = d.bic[k - 1];
   plot::VLine("K*", kx, {.role = plot::Role::kReference, .thickness = 1.0f, .dashed = true});
   plot::Markers("K*", &kx, &ky, 1, {.role = plot::Role::kReference, .shape = plot::Marker::kDiamond, .size = 5.0f});
+  // the label halfway up the marker line, clear of the curves below and the legend above
   const std::string label = "K* = " + std::to_string(k);
-  plot::Text(kx, ky, label.c_str(), {8, -4}, plot::palette::kYellow);
+  plot::Text(kx, 0.5 * (d.bic.front() + ky), label.c_str(), {6, 0}, plot::palette::kYellow);
   plot::End();
 }
 
@@ -116,11 +119,13 @@ void ScorePlot(const GalleryData& d, const GalleryState& g, ImVec2 size) {
   // a fixed y range: scores of different trainees stay comparable
   if (!plot::Begin("##scores", size, {.title = "Attempts", .x = {.label = "attempt", .integer = true},
                                       .y = {.label = "log-likelihood per sample", .fixed = true, .range = {-20, -6}},
-                                      .automation_name = "gallery.scores"}))
+                                      .legend = false, .automation_name = "gallery.scores"}))
     return;
   const int n = static_cast<int>(d.trial.size());
   plot::Bars("score", d.trial.data(), d.trial_loglik.data(), n, 0.7, {.role = plot::Role::kTrainee});
+  // labelled in place instead of a legend: the session names need the top of the plot
   plot::HLine("expected", g.expected_loglik, {.role = plot::Role::kReference, .dashed = true});
+  plot::Text(n + 0.4, g.expected_loglik, "expected", {-ImGui::CalcTextSize("expected").x, -2}, plot::palette::kYellow);
   // sessions: guided 1-4, eyes closed 5-8, unguided 9-12
   for (double x : {4.5, 8.5}) plot::VLine("##session", x, {.color = IM_COL32(255, 255, 255, 90), .thickness = 1.0f});
   // session names just under the top edge
@@ -205,8 +210,8 @@ SceneDescription GalleryScene(const GalleryData& d, const GalleryState& g) {
   const Rgba model = FromColor(plot::RoleColor(plot::Role::kModel), 1.0f);
   for (int k = 0; k < d.gmm.K(); ++k) {
     const Eigen::Vector3d mean = d.gmm.means.row(k).transpose();
-    scene.ellipsoids.push_back({mean, d.gmm.covariances[k], 1.0, {model.r, model.g, model.b, 0.55f}});
-    scene.ellipsoids.push_back({mean, d.gmm.covariances[k], 2.0, {model.r, model.g, model.b, 0.16f}});
+    scene.ellipsoids.push_back({mean, d.gmm.covariances[k], 1.0, {model.r, model.g, model.b, 0.6f}});
+    scene.ellipsoids.push_back({mean, d.gmm.covariances[k], 2.0, {model.r, model.g, model.b, 0.18f}});
   }
   SceneTube tube;
   for (int i = 0; i < d.gmr_mean_m.cols(); ++i) tube.mean_D_m.push_back(d.gmr_mean_m.col(i));
@@ -220,7 +225,7 @@ SceneDescription GalleryScene(const GalleryData& d, const GalleryState& g) {
   const Eigen::Vector3d grip = d.attempt_m.col(i);
   const Eigen::Vector3d pull = (d.gmr_mean_m.col(i) - grip).normalized();
   scene.spheres.push_back({grip, 0.0035, FromColor(plot::palette::kVermillion, 1.0f)});
-  scene.arrows.push_back(ForceArrow(grip, pull * g.force_N, 0.004, {0.95f, 0.95f, 0.95f, 1.0f}));
+  scene.arrows.push_back(ForceArrow(grip, pull * g.force_N, 0.008, {0.95f, 0.95f, 0.95f, 1.0f}));
   return scene;
 }
 

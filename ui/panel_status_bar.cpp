@@ -30,7 +30,8 @@ Intents DrawStatusBar(const Snapshot& s) {
 
   // right-aligned: safety state, then the frame time (machine-dependent: masked in goldens)
   char frame[32];
-  std::snprintf(frame, sizeof frame, "%5.1f ms/frame", s.app.frame_ms);
+  if (s.app.frame_ms > 0) std::snprintf(frame, sizeof frame, "%5.1f ms/frame", s.app.frame_ms);
+  else std::snprintf(frame, sizeof frame, "-- ms/frame");
   const char* forces = s.app.forces_enabled ? "forces on" : "forces OFF";
   const float spacing = ImGui::GetStyle().ItemSpacing.x * 3;
   const float w = ImGui::CalcTextSize(forces).x + spacing + ImGui::CalcTextSize(frame).x;

@@ -10,9 +10,10 @@ namespace hst::ui {
 OrbitCamera FrameBox(const Eigen::Vector3f& min_D_m, const Eigen::Vector3f& max_D_m) {
   OrbitCamera c;
   c.target_D_m = 0.5f * (min_D_m + max_D_m);
-  // the bounding sphere fits the vertical field of view with a little margin
+  // the bounding sphere fits the vertical field of view (a box's corners never all point at the viewer
+  // at once, so this leaves a margin)
   const float radius = std::max(0.5f * (max_D_m - min_D_m).norm(), 1e-3f);
-  c.distance_m = 1.1f * radius / std::sin(0.5f * c.fov_y_rad);
+  c.distance_m = 1.0f * radius / std::sin(0.5f * c.fov_y_rad);
   c.yaw_rad = 0.45f;    // a little to the user's right
   c.pitch_rad = 0.42f;  // and above
   c.min_distance_m = 0.2f * radius;

@@ -88,8 +88,12 @@ const ExposedItem& Driver::Item(std::string_view name) const {
 }
 
 const ExposedItem& Driver::Target(std::string_view name) {
-  // a window that just appeared may need a frame or two before its items are laid out
-  for (int i = 0; i < 3 && !registry_.Find(name); ++i) Step();
+  // a window or tab bar that just appeared needs a frame or two before its items are laid out
+  const auto ready = [&] {
+    const ExposedItem* item = registry_.Find(name);
+    return item && item->visible;
+  };
+  for (int i = 0; i < 3 && !ready(); ++i) Step();
   const ExposedItem& item = Item(name);
   if (!item.visible) throw DriverError("widget \"" + std::string(name) + "\" is not visible");
   if (item.disabled) throw DriverError("widget \"" + std::string(name) + "\" is disabled");

@@ -423,8 +423,13 @@ void DrawAxes(ImDrawList* dl, const Layout& L) {
   if (!g_plot.y_label.empty())
     dl->AddText(ImVec2(g_plot.frame_min.x + pad, g_plot.frame_min.y + pad), kTickText, g_plot.y_label.c_str());
   if (!g_plot.title.empty()) {
+    // centred over the data, but never over the y label
     const float w = ImGui::CalcTextSize(g_plot.title.c_str()).x;
-    dl->AddText(ImVec2(std::round(0.5f * (r.x0 + r.x1 - w)), g_plot.frame_min.y + pad), text, g_plot.title.c_str());
+    const float after_label = g_plot.y_label.empty()
+                                  ? g_plot.frame_min.x
+                                  : g_plot.frame_min.x + pad + ImGui::CalcTextSize(g_plot.y_label.c_str()).x + L.font;
+    const float x = std::max(std::round(0.5f * (r.x0 + r.x1 - w)), std::round(after_label));
+    dl->AddText(ImVec2(x, g_plot.frame_min.y + pad), text, g_plot.title.c_str());
   }
   if (!g_plot.x_label.empty()) {
     const float w = ImGui::CalcTextSize(g_plot.x_label.c_str()).x;

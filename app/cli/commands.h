@@ -15,4 +15,7 @@ constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitBadInput = 3;
 
+// screenshot, ui: the real UI off-screen (app/cli/ui_commands.cpp)
+void RegisterUiCommands(CLI::App& app);
+
 }  // namespace hst::cli

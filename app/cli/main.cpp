@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Haptic Skill Trainer command line: learn, reproduce and score hand-movement skills"};
   app.set_version_flag("--version", "skilltrainer-cli 0.1.0");
   app.require_subcommand(0, 1);
+  hst::cli::RegisterUiCommands(app);
 
   try {
     app.parse(argc, argv);
@@ -18,6 +19,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return hst::cli::kExitUsage;
