@@ -28,6 +28,23 @@ endif()
 # UI logic without GL (imgui + stb only, no renderer): widgets clicked by automation name, plot math,
 # camera and mesh geometry
 hst_add_test_program(hst_ui_tests DIR ui LIBS hst_ui LABELS ui)
+# screenshot tests: the real UI off-screen (OSMesa) against goldens in tests/golden, the comparator's
+# own tests, the GL linkage rule, and the real window under Xvfb against the off-screen render.
+# Extra sources and libraries, so not hst_add_test_program.
+file(GLOB hst_screens_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/screens/*_test.cpp)
+add_executable(hst_screens_tests ${hst_screens_sources} screens/image_compare.cpp screens/golden.cpp)
+target_include_directories(hst_screens_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(hst_screens_tests PRIVATE hst_headless opencv_core opencv_imgproc opencv_imgcodecs
+  nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_compile_definitions(hst_screens_tests PRIVATE
+  HST_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  HST_CLI_PATH="$<TARGET_FILE:skilltrainer-cli>"
+  HST_APP_PATH="$<TARGET_FILE:skilltrainer>"
+  HST_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
+hst_target_defaults(hst_screens_tests)
+add_dependencies(hst_screens_tests skilltrainer skilltrainer-cli)
+gtest_discover_tests(hst_screens_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS screens)
+
 hst_add_test_program(hst_cli_tests DIR cli LIBS hst_core nlohmann_json::nlohmann_json LABELS cli)
 
 if(HST_BUILD_BENCHMARKS)
