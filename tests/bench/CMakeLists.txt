@@ -11,3 +11,8 @@ foreach(source ${bench_sources})
   endif()
   hst_target_defaults(${name})
 endforeach()
+
+# the UI frame benchmark renders the real UI off-screen: it needs the headless (OSMesa) library
+if(TARGET ui_frame_bench)
+  target_link_libraries(ui_frame_bench PRIVATE hst_headless)
+endif()
