@@ -71,10 +71,6 @@ void ExposeRect(std::string_view name, ImVec2 min, ImVec2 max, bool visible) {
   if (WidgetRegistry* r = CurrentRegistry()) r->ExposeRect(name, min, max, visible);
 }
 
-}  // namespace hst::ui
-
-namespace hst::ui {
-
 void RecoverImGuiStacks() { ImGui::ErrorCheckEndFrameRecover(nullptr); }
 
 }  // namespace hst::ui

@@ -4,7 +4,7 @@
 // A panel calls Expose("name") right after a widget; with no registry installed (the normal app)
 // that is one pointer test. The headless driver, `skilltrainer --script` and the UI tests install
 // one and then read item rectangles and flags from the last complete frame. All access to
-// imgui_internal.h stays in test_hooks.cpp.
+// imgui_internal.h stays in test_hooks.cpp (also ImGui's error recovery, used by App::Frame).
 #pragma once
 
 #include <imgui.h>
@@ -62,10 +62,6 @@ WidgetRegistry* CurrentRegistry();
 // Expose the last item / a rectangle in the current registry; no-op without one
 void Expose(std::string_view name);
 void ExposeRect(std::string_view name, ImVec2 min, ImVec2 max, bool visible = true);
-
-}  // namespace hst::ui
-
-namespace hst::ui {
 
 // close every Begin/Push an exception left open in the current frame (ImGui's own error
 // recovery, imgui_internal.h); the frame can then be rendered and the next one starts clean

@@ -8,6 +8,7 @@
 #include "tests/ui/null_host.h"
 #include "ui/app_state.h"
 #include "ui/shortcuts.h"
+#include "ui/widget_plot.h"
 
 namespace hst::ui {
 namespace {
@@ -218,6 +219,27 @@ TEST(UiLogic, SettleStopsWhenFramesRepeat) {
   initial.screen = Screen::kGallery;
   NullHost host(initial);
   EXPECT_LE(host.driver().Settle(), 3);
+}
+
+TEST(UiLogic, AFrameLeftHalfBuiltByAnExceptionIsRecovered) {
+  NullHost host;
+  // what App::Frame does when a panel throws mid-frame: windows, a child and a plot left open
+  ImGui::GetIO().DeltaTime = 1.0f / 60.0f;
+  ImGui::NewFrame();
+  try {
+    ImGui::Begin("half-built");
+    ImGui::BeginChild("child");
+    ASSERT_TRUE(plot::Begin("##plot", ImVec2(200, 100)));
+    throw std::runtime_error("a panel failed");
+  } catch (const std::runtime_error&) {
+    RecoverImGuiStacks();
+    plot::AbandonAfterError();
+  }
+  ImGui::Render();
+  // the next frames run normally, plots included
+  host.app().host_state().screen = Screen::kGallery;
+  host.driver().Frames(3);
+  EXPECT_TRUE(host.driver().Exists("gallery.xyz"));
 }
 
 TEST(Intents, ForceOffWinsOverEnableInTheSameFrame) {
