@@ -181,7 +181,8 @@ void PlotsTab(const Snapshot& s, GalleryView* view, GalleryIntents* out) {
   ImGui::SameLine();
   ScorePlot(d, g, ImVec2(w3, row2));
   ImGui::SameLine();
-  ImGui::BeginChild("##controls", ImVec2(avail.x - 2 * w3 - 2 * gap, row2), false, ImGuiWindowFlags_NoScrollbar);
+  // scrolls when the window is too small for all of it
+  ImGui::BeginChild("##controls", ImVec2(avail.x - 2 * w3 - 2 * gap, row2), false);
   const GalleryIntents c = Controls(g);
   ImGui::EndChild();
   if (c.force_N) out->force_N = c.force_N;

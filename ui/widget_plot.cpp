@@ -645,6 +645,8 @@ void DrawHover(ImDrawList* dl, const Layout& L) {
     hits.push_back({&s, Col(s.x)[i], Col(s.y)[i]});
     const ImVec2 p(DataToPixelX(L.tf, Col(s.x)[i]), DataToPixelY(L.tf, Col(s.y)[i]));
     dl->AddCircle(p, 4.0f, s.color, 12, 1.5f);
+    if (!g_plot.automation.empty())
+      ExposeRect(g_plot.automation + ".hover." + DisplayLabel(s.label), ImVec2(p.x - 4, p.y - 4), ImVec2(p.x + 4, p.y + 4));
   }
   ImGui::BeginTooltip();
   const double step = L.x_ticks.step / 10;

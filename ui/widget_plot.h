@@ -18,7 +18,8 @@
 // of tripping ImGui's assertion.
 //
 // Registry names (test_hooks.h), when automation_name is set: the plot area itself,
-// "<name>.series.<label>" (pixel bounding box of the visible series) and "<name>.legend.<label>".
+// "<name>.series.<label>" (pixel bounding box of the visible series), "<name>.legend.<label>" and,
+// while the pointer is over the plot, "<name>.hover.<label>" (the nearest sample's marker).
 #pragma once
 
 #include <imgui.h>

@@ -12,7 +12,6 @@
 #include "app/image_io.h"
 #include "app/ui_host.h"
 #include "app/ui_screens.h"
-#include "core/error.h"
 
 namespace hst::cli {
 
@@ -36,14 +35,24 @@ struct UiArgs {
   bool json = false;
 };
 
-// the host for a headless run, or an exception with the reason (bad arguments are input errors)
+// usage errors (exit 2) for malformed sizes and unknown screens, before anything runs
+const CLI::Validator kSize(
+    [](std::string& s) {
+      int w = 0, h = 0;
+      return app::ParseSize(s, &w, &h) ? std::string() : "must look like 1280x800 (64..8192 each)";
+    },
+    "WxH");
+const CLI::Validator kScreen(
+    [](std::string& s) {
+      return app::InitialStateFor(s) ? std::string() : std::string("must be one of ") + app::ScreenChoices();
+    },
+    "SCREEN");
+
+// the host for a headless run (arguments already validated), or an exception with the reason
 std::unique_ptr<app::UiHost> OpenHost(const std::string& screen, const std::string& size, const std::string& workspace) {
   app::HostOptions options;
-  if (!app::ParseSize(size, &options.platform.width, &options.platform.height))
-    throw core::InputError("--size must look like 1280x800 (64..8192), got \"" + size + "\"");
-  const auto initial = app::InitialStateFor(screen);
-  if (!initial) throw core::InputError("unknown --screen \"" + screen + "\" (" + app::ScreenChoices() + ")");
-  options.initial = *initial;
+  app::ParseSize(size, &options.platform.width, &options.platform.height);
+  options.initial = *app::InitialStateFor(screen);
   options.initial.workspace_dir = workspace.empty() ? app::DefaultWorkspaceDir() : workspace;
   options.scale = 1.0f;
   auto host = std::make_unique<app::UiHost>();
@@ -111,8 +120,10 @@ int RunUi(const UiArgs& a) {
 void RegisterUiCommands(CLI::App& app) {
   auto shot = std::make_shared<ScreenshotArgs>();
   CLI::App* s = app.add_subcommand("screenshot", "render one screen of the UI off-screen (OSMesa) into a PNG");
-  s->add_option("--screen", shot->screen, std::string("screen: ") + app::ScreenChoices())->capture_default_str();
-  s->add_option("--size", shot->size, "image size WxH")->capture_default_str();
+  s->add_option("--screen", shot->screen, std::string("screen: ") + app::ScreenChoices())
+      ->check(kScreen)
+      ->capture_default_str();
+  s->add_option("--size", shot->size, "image size WxH")->check(kSize)->capture_default_str();
   s->add_option("--workspace", shot->workspace, "workspace folder (default: $XDG_DATA_HOME/skilltrainer)");
   s->add_option("--frames", shot->frames, "render exactly N frames first (default: until the picture is stable)")
       ->check(CLI::Range(1, 100000));
@@ -125,8 +136,9 @@ void RegisterUiCommands(CLI::App& app) {
                                          "waits, screenshots, assertions");
   u->add_option("--script", ui_args->script, "script file (format: README, The app)")->required();
   u->add_option("--out", ui_args->out, "folder for the script's screenshots (created)")->required();
-  u->add_option("--size", ui_args->size, "window size WxH")->capture_default_str();
+  u->add_option("--size", ui_args->size, "window size WxH")->check(kSize)->capture_default_str();
   u->add_option("--screen", ui_args->screen, std::string("screen to start on: ") + app::ScreenChoices())
+      ->check(kScreen)
       ->capture_default_str();
   u->add_option("--workspace", ui_args->workspace, "workspace folder (default: $XDG_DATA_HOME/skilltrainer)");
   u->add_flag("--json", ui_args->json, "print one JSON object instead of text");

@@ -149,6 +149,33 @@ TEST(PlotWidget, SameLabelSharesColourAndOneLegendEntry) {
   EXPECT_GT(demo->max.y - demo->min.y, 100.0f);
 }
 
+TEST(PlotWidget, HoverMarksTheNearestSampleOfEverySeries) {
+  PlotFrame f;
+  const double x[] = {0, 1, 2, 3, 4}, a[] = {0, 1, 0, 1, 0}, b[] = {4, 3, 2, 1, 0};
+  const auto draw = [&] {
+    if (plot::Begin("##hover", ImVec2(500, 300), {.automation_name = "hover"})) {
+      plot::Line("a", x, a, 5);
+      plot::Markers("b", x, b, 5);
+      plot::End();
+    }
+  };
+  f.Run(draw);
+  EXPECT_EQ(f.registry().Find("hover.hover.a"), nullptr);  // no pointer, no readout
+  // the pointer a little right of x = 3: the readout marks the samples at x = 3
+  const ExposedItem* line = f.registry().Find("hover.series.a");
+  ASSERT_NE(line, nullptr);
+  const float px_per_x = (line->max.x - line->min.x) / 4.0f;
+  ImGui::GetIO().MousePos = ImVec2(line->min.x + 3.2f * px_per_x, 0.5f * (line->min.y + line->max.y));
+  f.Run(draw);
+  const ExposedItem* ha = f.registry().Find("hover.hover.a");
+  const ExposedItem* hb = f.registry().Find("hover.hover.b");
+  ASSERT_NE(ha, nullptr);
+  ASSERT_NE(hb, nullptr);
+  EXPECT_NEAR(0.5f * (ha->min.x + ha->max.x), line->min.x + 3 * px_per_x, 1.0f);
+  EXPECT_NEAR(0.5f * (ha->min.y + ha->max.y), line->min.y, 1.0f);  // a(3) = 1, the top of series a
+  EXPECT_NEAR(0.5f * (hb->min.x + hb->max.x), line->min.x + 3 * px_per_x, 1.0f);
+}
+
 TEST(PlotWidget, RolesFixTheColours) {
   EXPECT_EQ(plot::RoleColor(plot::Role::kTrainee), plot::palette::kVermillion);
   EXPECT_EQ(plot::RoleColor(plot::Role::kTeacher), plot::palette::kSkyBlue);
