@@ -25,5 +25,7 @@ void RegisterGestureCommands(CLI::App& app);
 void RegisterFalconCommands(CLI::App& app);
 // skilltrainer-cli spin demos|run|catch|ilc|gaiting|study|marker (app/cli/spin_commands.cpp)
 void RegisterSpinCommands(CLI::App& app);
+// screenshot, ui: the real UI off-screen (app/cli/ui_commands.cpp)
+void RegisterUiCommands(CLI::App& app);
 
 }  // namespace hst::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   hst::cli::RegisterGestureCommands(app);
   hst::cli::RegisterFalconCommands(app);
   hst::cli::RegisterSpinCommands(app);
+  hst::cli::RegisterUiCommands(app);
 
   try {
     app.parse(argc, argv);
@@ -23,6 +24,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return hst::cli::kExitUsage;

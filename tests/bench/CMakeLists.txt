@@ -30,3 +30,8 @@ add_executable(hmm_compare_driver hmm_compare_driver.cpp)
 target_include_directories(hmm_compare_driver PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(hmm_compare_driver PRIVATE hst_core nlohmann_json::nlohmann_json)
 hst_target_defaults(hmm_compare_driver)
+
+# the UI frame benchmark renders the real UI off-screen: it needs the headless (OSMesa) library
+if(TARGET ui_frame_bench)
+  target_link_libraries(ui_frame_bench PRIVATE hst_headless)
+endif()
