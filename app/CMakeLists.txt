@@ -12,9 +12,15 @@ set(hst_ui_host_sources
   ${CMAKE_CURRENT_SOURCE_DIR}/image_io.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ui_screens.cpp)
 
-add_library(hst_headless STATIC ${hst_ui_host_sources} platform_osmesa.cpp osmesa_context.cpp)
+# the off-screen GL context alone (OSMesa), for every executable that renders without a window
+add_library(hst_osmesa STATIC osmesa_context.cpp)
+target_include_directories(hst_osmesa PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hst_osmesa PUBLIC PkgConfig::OSMESA)
+hst_target_defaults(hst_osmesa)
+
+add_library(hst_headless STATIC ${hst_ui_host_sources} platform_osmesa.cpp)
 target_include_directories(hst_headless PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hst_headless PUBLIC hst_ui PkgConfig::OSMESA)
+target_link_libraries(hst_headless PUBLIC hst_ui hst_osmesa)
 hst_target_defaults(hst_headless)
 
 file(GLOB hst_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

@@ -30,10 +30,7 @@ if(TARGET hst_devices)
 endif()
 # the hand-spinning experiment on MuJoCo; the rendering tests make their own OSMesa context
 if(TARGET hst_spin)
-  hst_add_test_program(hst_spin_tests DIR spinning LIBS hst_spin PkgConfig::OSMESA LABELS spinning)
-  if(TARGET hst_spin_tests)
-    target_sources(hst_spin_tests PRIVATE ${PROJECT_SOURCE_DIR}/app/osmesa_context.cpp)
-  endif()
+  hst_add_test_program(hst_spin_tests DIR spinning LIBS hst_spin hst_osmesa LABELS spinning)
 endif()
 # UI logic without GL (imgui + stb only, no renderer): widgets clicked by automation name, plot math,
 # camera and mesh geometry

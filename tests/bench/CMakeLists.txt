@@ -14,8 +14,7 @@ endforeach()
 
 # the hand-spinning benchmark renders through MuJoCo, so it links OSMesa (and makes its context)
 if(TARGET spin_bench)
-  target_sources(spin_bench PRIVATE ${PROJECT_SOURCE_DIR}/app/osmesa_context.cpp)
-  target_link_libraries(spin_bench PRIVATE hst_spin PkgConfig::OSMESA)
+  target_link_libraries(spin_bench PRIVATE hst_spin hst_osmesa)
 endif()
 
 # em_compare: not a benchmark program; the project's side of compare_sklearn.py (reads a data
