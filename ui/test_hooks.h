@@ -43,7 +43,8 @@ class WidgetRegistry {
   // record a rectangle that is not an ImGui item (a plot series, a legend entry)
   void ExposeRect(std::string_view name, ImVec2 min, ImVec2 max, bool visible);
 
-  // an item of the last complete frame, nullptr when it was not drawn then
+  // an item of the last complete frame, nullptr when it was not drawn then; the pointer is valid
+  // until the next frame ends (copy the item to keep it)
   const ExposedItem* Find(std::string_view name) const;
   // all names of the last complete frame, sorted (for error messages)
   std::vector<std::string> Names() const;

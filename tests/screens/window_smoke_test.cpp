@@ -14,7 +14,14 @@
 namespace hst::test {
 namespace {
 
-const char* kXvfb = "xvfb-run -a -s \"-screen 0 1280x800x24\" ";
+// Under ASan the window app reports ~100 bytes leaked from Mesa's GLX/DRI driver, which GLFW
+// unloads at exit, so the stack says "<unknown module>" and no suppression can name it
+// (tests/lsan.supp). Leak checking is switched off for this child only: the same UI code is
+// leak-checked in-process by every off-screen test.
+std::string Xvfb() {
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  return std::string("ASAN_OPTIONS='") + (asan ? asan : "") + ":detect_leaks=0' xvfb-run -a -s \"-screen 0 1280x800x24\" ";
+}
 
 bool HaveXvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
 
@@ -45,7 +52,7 @@ TEST(WindowSmoke, FramesInTheWindowMatchTheOffScreenRender) {
   ASSERT_TRUE(HaveXvfb()) << "xvfb-run is missing (Debian packages xvfb and xauth)";
   const std::string out = TestOutputDir() + "/window_frames.png";
   std::filesystem::remove(out);
-  ASSERT_EQ(RunCommand(std::string(kXvfb) + "'" + HST_APP_PATH + "' --screen gallery --size 1280x800 --frames 6 --screenshot '" +
+  ASSERT_EQ(RunCommand(Xvfb() + "'" + HST_APP_PATH + "' --screen gallery --size 1280x800 --frames 6 --screenshot '" +
                 out + "'"),
             0);
   // off-screen: the same six idle frames (the driver's input starts idle) and the captured seventh
@@ -66,7 +73,7 @@ TEST(WindowSmoke, AScriptedSessionInTheWindowMatchesTheOffScreenOne) {
   const std::string win_dir = TestOutputDir() + "/window_script", off_dir = TestOutputDir() + "/offscreen_script";
   std::filesystem::remove_all(win_dir);
   std::filesystem::create_directories(off_dir);
-  ASSERT_EQ(RunCommand(std::string(kXvfb) + "'" + HST_APP_PATH + "' --size 1280x800 --script '" + script + "' --out '" +
+  ASSERT_EQ(RunCommand(Xvfb() + "'" + HST_APP_PATH + "' --size 1280x800 --script '" + script + "' --out '" +
                 win_dir + "'"),
             0);
   // the window app starts its script without warm-up frames: so does this one

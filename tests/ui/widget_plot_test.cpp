@@ -162,18 +162,18 @@ TEST(PlotWidget, HoverMarksTheNearestSampleOfEverySeries) {
   f.Run(draw);
   EXPECT_EQ(f.registry().Find("hover.hover.a"), nullptr);  // no pointer, no readout
   // the pointer a little right of x = 3: the readout marks the samples at x = 3
-  const ExposedItem* line = f.registry().Find("hover.series.a");
-  ASSERT_NE(line, nullptr);
-  const float px_per_x = (line->max.x - line->min.x) / 4.0f;
-  ImGui::GetIO().MousePos = ImVec2(line->min.x + 3.2f * px_per_x, 0.5f * (line->min.y + line->max.y));
+  ASSERT_NE(f.registry().Find("hover.series.a"), nullptr);
+  const ExposedItem line = *f.registry().Find("hover.series.a");  // a copy: the next frame replaces it
+  const float px_per_x = (line.max.x - line.min.x) / 4.0f;
+  ImGui::GetIO().MousePos = ImVec2(line.min.x + 3.2f * px_per_x, 0.5f * (line.min.y + line.max.y));
   f.Run(draw);
   const ExposedItem* ha = f.registry().Find("hover.hover.a");
   const ExposedItem* hb = f.registry().Find("hover.hover.b");
   ASSERT_NE(ha, nullptr);
   ASSERT_NE(hb, nullptr);
-  EXPECT_NEAR(0.5f * (ha->min.x + ha->max.x), line->min.x + 3 * px_per_x, 1.0f);
-  EXPECT_NEAR(0.5f * (ha->min.y + ha->max.y), line->min.y, 1.0f);  // a(3) = 1, the top of series a
-  EXPECT_NEAR(0.5f * (hb->min.x + hb->max.x), line->min.x + 3 * px_per_x, 1.0f);
+  EXPECT_NEAR(0.5f * (ha->min.x + ha->max.x), line.min.x + 3 * px_per_x, 1.0f);
+  EXPECT_NEAR(0.5f * (ha->min.y + ha->max.y), line.min.y, 1.0f);  // a(3) = 1, the top of series a
+  EXPECT_NEAR(0.5f * (hb->min.x + hb->max.x), line.min.x + 3 * px_per_x, 1.0f);
 }
 
 TEST(PlotWidget, RolesFixTheColours) {
