@@ -24,6 +24,16 @@ endfunction()
 hst_add_test_program(hst_core_tests DIR core LIBS hst_core nlohmann_json::nlohmann_json LABELS core)
 if(TARGET hst_devices)
   hst_add_test_program(hst_devices_tests DIR devices LIBS hst_devices LABELS devices)
+  # tests that run real threads (servo thread, recorder writer, SPSC exchange): the tsan preset
+  # runs exactly the tests labelled `threads`
+  hst_add_test_program(hst_threads_tests DIR threads LIBS hst_devices LABELS threads)
+endif()
+# the hand-spinning experiment on MuJoCo; the rendering tests make their own OSMesa context
+if(TARGET hst_spin)
+  hst_add_test_program(hst_spin_tests DIR spinning LIBS hst_spin PkgConfig::OSMESA LABELS spinning)
+  if(TARGET hst_spin_tests)
+    target_sources(hst_spin_tests PRIVATE ${PROJECT_SOURCE_DIR}/app/osmesa_context.cpp)
+  endif()
 endif()
 # UI logic without GL (imgui + stb only, no renderer): widgets clicked by automation name, plot math,
 # camera and mesh geometry

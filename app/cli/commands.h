@@ -15,6 +15,16 @@ constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitBadInput = 3;
 
+// reproduce | score (app/cli/reproduce_commands.cpp)
+void RegisterReproduceCommands(CLI::App& app);
+// align | hmm | gmra (app/cli/sequence_commands.cpp)
+void RegisterSequenceCommands(CLI::App& app);
+// gesture perform | show (app/cli/gesture_commands.cpp)
+void RegisterGestureCommands(CLI::App& app);
+// falcon encode | decode | ik | fk | torque | probe | bringup (app/cli/falcon_commands.cpp)
+void RegisterFalconCommands(CLI::App& app);
+// skilltrainer-cli spin demos|run|catch|ilc|gaiting|study|marker (app/cli/spin_commands.cpp)
+void RegisterSpinCommands(CLI::App& app);
 // screenshot, ui: the real UI off-screen (app/cli/ui_commands.cpp)
 void RegisterUiCommands(CLI::App& app);
 
