@@ -3,9 +3,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# hst_add_test_program(name DIR folder LIBS libs... [LABELS labels...] [ENVIRONMENT VAR=value...])
+# hst_add_test_program(name DIR folder LIBS libs... [LABELS labels...])
 function(hst_add_test_program name)
-  cmake_parse_arguments(ARG "" "DIR" "LIBS;LABELS;ENVIRONMENT" ${ARGN})
+  cmake_parse_arguments(ARG "" "DIR" "LIBS;LABELS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${ARG_DIR}/*_test.cpp)
   if(NOT sources)
     return()
@@ -18,7 +18,7 @@ function(hst_add_test_program name)
     HST_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     HST_CLI_PATH="$<TARGET_FILE:skilltrainer-cli>")
   hst_target_defaults(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "${ARG_ENVIRONMENT}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
 hst_add_test_program(hst_core_tests DIR core LIBS hst_core nlohmann_json::nlohmann_json LABELS core)
@@ -50,13 +50,10 @@ target_compile_definitions(hst_screens_tests PRIVATE
   HST_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
 hst_target_defaults(hst_screens_tests)
 add_dependencies(hst_screens_tests skilltrainer skilltrainer-cli)
-# Mesa's own leaks under ASan: see tests/lsan.supp
-set(hst_mesa_lsan "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
-gtest_discover_tests(hst_screens_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS screens ENVIRONMENT "${hst_mesa_lsan}")
+# Mesa's own leaks under ASan are suppressed by the ci test preset (tests/lsan.supp)
+gtest_discover_tests(hst_screens_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS screens)
 
-# the CLI tests run skilltrainer-cli, which renders with OSMesa for screenshot and ui (tests/lsan.supp)
-hst_add_test_program(hst_cli_tests DIR cli LIBS hst_core nlohmann_json::nlohmann_json LABELS cli
-  ENVIRONMENT "${hst_mesa_lsan}")
+hst_add_test_program(hst_cli_tests DIR cli LIBS hst_core nlohmann_json::nlohmann_json LABELS cli)
 
 if(HST_BUILD_BENCHMARKS)
   add_subdirectory(bench)
