@@ -1,6 +1,6 @@
 // skilltrainer: the desktop app in a GLFW window (OpenGL through the system libGL).
 //
-//   skilltrainer [--workspace DIR] [--screen NAME] [--size WxH] [--scale S]
+//   skilltrainer [--workspace DIR] [--device SPEC] [--skill NAME] [--screen NAME] [--size WxH] [--scale S]
 //   skilltrainer --frames N --screenshot FILE.png      render N frames, save the last, quit
 //   skilltrainer --script FILE [--out DIR]             drive the UI with a script, then quit
 #include <CLI/CLI.hpp>
@@ -24,10 +24,13 @@ int main(int argc, char** argv) {
   CLI::App cli{"Haptic Skill Trainer: teach a hand-movement skill through a haptic device"};
   cli.set_version_flag("--version", "skilltrainer 0.1.0");
   std::string workspace = hst::app::DefaultWorkspaceDir(), screen = "teacher", size = "1280x800";
-  std::string screenshot, script_path, out_dir = ".";
+  std::string screenshot, script_path, out_dir = ".", device = "sim:mouse", skill;
   int frames = 0;
   float scale = 0.0f;
   cli.add_option("--workspace", workspace, "workspace folder (skills/, trainees/)")->capture_default_str();
+  cli.add_option("--device", device, "device to connect at start (sim:mouse, sim:expert:<gesture>, falcon, ...; "
+                                     "\"\" = none)")->capture_default_str();
+  cli.add_option("--skill", skill, "skill to open at start (default: the first in the workspace)");
   cli.add_option("--screen", screen, std::string("screen to start on: ") + hst::app::ScreenChoices())
       ->capture_default_str();
   cli.add_option("--size", size, "window size WxH")->capture_default_str();
@@ -56,10 +59,15 @@ int main(int argc, char** argv) {
   }
   options.initial = *initial;
   options.initial.workspace_dir = workspace;
+  options.initial.assets_dir = HST_ASSETS_DIR;
+  options.initial.start_device = device;
+  options.initial.teacher.skill.name = skill;
   options.scale = scale;
-  // a batch run (frames, screenshot, script) does not wait for the display
+  // a batch run (frames, screenshot, script) does not wait for the display, and steps the servo
+  // loop in virtual time so it repeats exactly; an interactive run gives the loop its own thread
   const bool batch = frames > 0 || !screenshot.empty() || !script_path.empty();
   options.platform.vsync = !batch;
+  options.initial.realtime_devices = !batch;
 
   try {
     const hst::ui::Script script =

@@ -44,6 +44,7 @@ target_include_directories(hst_screens_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(hst_screens_tests PRIVATE hst_headless opencv_core opencv_imgproc opencv_imgcodecs
   nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(hst_screens_tests PRIVATE
+  HST_ASSETS_DIR="${HST_ASSETS_DIR}"
   HST_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   HST_CLI_PATH="$<TARGET_FILE:skilltrainer-cli>"
   HST_APP_PATH="$<TARGET_FILE:skilltrainer>"

@@ -9,6 +9,7 @@
 
 #include "ui/scene_renderer.h"
 #include "ui/shortcuts.h"
+#include "ui/teacher_controller.h"
 #include "ui/test_hooks.h"
 #include "ui/widget_plot.h"
 
@@ -22,7 +23,9 @@ constexpr ImGuiWindowFlags kFixedWindow = ImGuiWindowFlags_NoDecoration | ImGuiW
 
 }  // namespace
 
-App::App(AppState initial) : state_(std::move(initial)) {}
+App::App(AppState initial) : state_(std::move(initial)), teacher_(std::make_unique<TeacherController>()) {}
+
+App::~App() = default;
 
 Intents App::DrawUi(const Snapshot& s) {
   Intents intents = ReadShortcuts();
@@ -53,6 +56,8 @@ Intents App::DrawUi(const Snapshot& s) {
                     ImGuiWindowFlags_AlwaysUseWindowPadding | ImGuiWindowFlags_NoScrollWithMouse);
   switch (s.app.screen) {
     case Screen::kGallery: intents.Merge(DrawGallery(s, &ui_.gallery, renderer_)); break;
+    case Screen::kTeacher: intents.Merge(DrawTeacherScreen(s, &ui_.teacher, renderer_)); break;
+    case Screen::kDevice: intents.Merge(DrawDeviceScreen(s, &ui_.device)); break;
     default: intents.Merge(DrawPendingScreen(s, s.app.screen)); break;
   }
   ImGui::EndChild();
@@ -79,6 +84,8 @@ void App::Frame(double dt_s) {
   InstallRegistry(registry_);
   if (registry_) registry_->BeginFrame();
   if (renderer_) renderer_->BeginFrame();
+  // what the servo loop, the recorder and the fit worker published since the last frame
+  teacher_->BeforeFrame(io.DeltaTime, &state_);
 
   ImGui::NewFrame();
   Intents intents;
@@ -98,6 +105,7 @@ void App::Frame(double dt_s) {
   if (registry_) registry_->EndFrame();
   if (renderer_) renderer_->EndFrame();
   ApplyIntents(intents, &state_);
+  teacher_->Apply(intents, &state_);
   state_.time_s += io.DeltaTime;
   ++state_.frame;
   last_intents_ = std::move(intents);

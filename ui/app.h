@@ -3,17 +3,23 @@
 // part of a frame (backend NewFrame, input), calls Frame(), then renders ImGui's draw data.
 #pragma once
 
+#include <memory>
+
 #include "ui/app_state.h"
 #include "ui/panels.h"
 
 namespace hst::ui {
 
 class SceneRenderer;
+class TeacherController;
 class WidgetRegistry;
 
 class App {
  public:
   explicit App(AppState initial = {});
+  ~App();
+  App(const App&) = delete;
+  App& operator=(const App&) = delete;
 
   // optional collaborators, owned by the host: the 3-D renderer (none in GL-free tests) and the
   // widget registry (installed by drivers and tests)
@@ -31,6 +37,8 @@ class App {
   AppState& host_state() { return state_; }
   const Intents& last_intents() const { return last_intents_; }
   const UiState& ui() const { return ui_; }
+  // teacher mode's side effects: workspace, device session, fit worker (ui/teacher_controller.h)
+  TeacherController& teacher() { return *teacher_; }
 
  private:
   Intents DrawUi(const Snapshot& snapshot);
@@ -40,6 +48,7 @@ class App {
   Intents last_intents_;
   SceneRenderer* renderer_ = nullptr;
   WidgetRegistry* registry_ = nullptr;
+  std::unique_ptr<TeacherController> teacher_;
 };
 
 }  // namespace hst::ui

@@ -43,6 +43,8 @@ void Intents::Merge(const Intents& other) {
   if (other.gallery.expected_loglik) gallery.expected_loglik = other.gallery.expected_loglik;
   if (other.gallery.show_band) gallery.show_band = other.gallery.show_band;
   if (other.gallery.force_N) gallery.force_N = other.gallery.force_N;
+  MergeInto(&device, other.device);
+  MergeInto(&teacher, other.teacher);
 }
 
 void ApplyIntents(const Intents& in, AppState* state) {
@@ -81,8 +83,10 @@ std::string Number(double v) {
 }  // namespace
 
 std::vector<std::string> StateKeys() {
-  return {"screen", "forces", "status", "frame", "quit", "gallery.tab", "gallery.chosen_k",
-          "gallery.expected_loglik", "gallery.show_band", "gallery.force_N"};
+  std::vector<std::string> keys = {"screen", "forces", "status", "frame", "quit", "gallery.tab", "gallery.chosen_k",
+                                   "gallery.expected_loglik", "gallery.show_band", "gallery.force_N"};
+  for (std::string& k : TeacherStateKeys()) keys.push_back(std::move(k));
+  return keys;
 }
 
 std::optional<std::string> StateValue(const AppState& s, std::string_view key) {
@@ -96,7 +100,7 @@ std::optional<std::string> StateValue(const AppState& s, std::string_view key) {
   if (key == "gallery.expected_loglik") return Number(s.gallery.expected_loglik);
   if (key == "gallery.show_band") return s.gallery.show_band ? "true" : "false";
   if (key == "gallery.force_N") return Number(s.gallery.force_N);
-  return std::nullopt;
+  return TeacherStateValue(s.teacher, s.device, key);
 }
 
 }  // namespace hst::ui

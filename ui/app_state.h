@@ -12,6 +12,8 @@
 #include <string_view>
 #include <vector>
 
+#include "ui/teacher_state.h"
+
 namespace hst::ui {
 
 // the top-level screens, in sidebar order
@@ -54,6 +56,12 @@ struct AppState {
   float frame_ms = 0.0f;                     // mean wall time per frame over the last second, set by the host (0 = not yet)
   bool quit_requested = false;               // the window app closes after this frame
   GalleryState gallery;
+  std::string assets_dir;                    // bundled skills and gestures (assets/)
+  std::string start_device;                  // device spec connected before the first frame; empty = none
+  bool realtime_devices = false;             // servo loop on its own 1 kHz thread (interactive window);
+                                             // false: virtual time, one batch of ticks per frame (scripts)
+  DeviceView device;                         // the connected haptic device (teacher_state.h)
+  TeacherState teacher;                      // teacher mode: skill, demos, fit, reproduction
 };
 
 struct Snapshot {
@@ -76,6 +84,8 @@ struct Intents {
   bool quit = false;
   std::optional<StatusMessage> status;       // post a message (posted_s is filled in on apply)
   GalleryIntents gallery;
+  DeviceIntents device;
+  TeacherIntents teacher;
 
   // take every request of other that is set (other wins where both are)
   void Merge(const Intents& other);

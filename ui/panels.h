@@ -7,6 +7,7 @@
 #include "ui/gallery_data.h"
 #include "ui/scene_description.h"
 #include "ui/scene_view.h"
+#include "ui/teacher_panels.h"
 
 namespace hst::ui {
 
@@ -21,6 +22,8 @@ struct GalleryView {
 
 struct UiState {                             // what the panels keep between frames
   GalleryView gallery;
+  TeacherView teacher;                       // teacher_panels.h
+  DeviceScreenView device;
 };
 // clang-format on
 

@@ -14,6 +14,9 @@ constexpr Shortcut kShortcuts[] = {
     {{Key::kF5}, Action::kShowGallery, "Widget gallery", false},
     {{Key::kEscape}, Action::kForceOff, "Emergency force-off", true},
     {{Key::kQ, true}, Action::kQuit, "Quit", false},
+    {{Key::kR}, Action::kRecord, "Record a demonstration (3-2-1) / stop recording", false},
+    {{Key::kF}, Action::kFitModel, "Fit the model of the selected skill", false},
+    {{Key::kS, true}, Action::kSaveModel, "Save the fitted model", false},
 };
 
 }  // namespace
@@ -35,6 +38,9 @@ void RequestAction(Action action, Intents* intents) {
     case Action::kShowGallery: intents->show_screen = Screen::kGallery; break;
     case Action::kForceOff: intents->force_off = true; break;
     case Action::kQuit: intents->quit = true; break;
+    case Action::kRecord: intents->teacher.record = true; break;
+    case Action::kFitModel: intents->teacher.fit = true; break;
+    case Action::kSaveModel: intents->teacher.save_model = true; break;
   }
 }
 

@@ -17,6 +17,9 @@ enum class Action {
   kShowGallery,
   kForceOff,
   kQuit,
+  kRecord,     // teacher: start the countdown / stop the recording
+  kFitModel,   // teacher: fit the selected skill
+  kSaveModel,  // teacher: save the fitted model
 };
 
 // clang-format off

@@ -1,6 +1,7 @@
 #include "ui/ui_script.h"
 
 #include <cctype>
+#include <cmath>
 #include <charconv>
 #include <fstream>
 #include <sstream>
@@ -27,6 +28,7 @@ constexpr OpName kOps[] = {
     {"frames", ScriptOp::kFrames, 1, 1},         {"seconds", ScriptOp::kSeconds, 1, 1},
     {"settle", ScriptOp::kSettle, 0, 0},         {"move-away", ScriptOp::kMoveAway, 0, 0},
     {"screenshot", ScriptOp::kScreenshot, 1, 1}, {"expect", ScriptOp::kExpect, 2, 3},
+    {"wait-until", ScriptOp::kWaitUntil, 2, 3},
 };
 
 struct Word {
@@ -109,6 +111,15 @@ void CheckArgs(const ScriptCommand& c, const std::vector<Word>& words, const std
     case ScriptOp::kSeconds:
       if (!ParseNumber(c.args[0], &v) || v < 0 || v > 3600) fail(1, "seconds needs a number 0..3600");
       break;
+    case ScriptOp::kWaitUntil:
+      if (!StateValue(AppState{}, c.args[0])) {
+        std::string keys;
+        for (const std::string& k : StateKeys()) keys += (keys.empty() ? "" : ", ") + k;
+        fail(1, "unknown state key \"" + c.args[0] + "\" (" + keys + ")");
+      }
+      if (c.args.size() == 3 && (!ParseNumber(c.args[2], &v) || v <= 0 || v > 3600))
+        fail(3, "wait-until's limit is a number of seconds 0..3600");
+      break;
     case ScriptOp::kScreenshot:
       for (char ch : c.args[0])
         if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-' && ch != '.')
@@ -165,6 +176,21 @@ void Expect(const ScriptCommand& c, Driver& d) {
   if (what == "visible" && !it.visible) throw DriverError("expected \"" + name + "\" to be visible");
   if (what == "enabled" && it.disabled) throw DriverError("expected \"" + name + "\" to be enabled");
   if (what == "disabled" && !it.disabled) throw DriverError("expected \"" + name + "\" to be disabled");
+}
+
+// run frames until a state value is reached (a recording collected, a fit finished), at most the
+// given simulated seconds (default 120)
+void WaitUntil(const ScriptCommand& c, Driver& d) {
+  const double limit_s = c.args.size() == 3 ? Number(c.args[2]) : 120.0;
+  const long max_frames = static_cast<long>(std::ceil(limit_s / d.dt_s()));
+  for (long i = 0;; ++i) {
+    const std::string got = *StateValue(d.app().state(), c.args[0]);
+    if (got == c.args[1]) return;
+    if (i >= max_frames)
+      throw DriverError("state " + c.args[0] + " did not become \"" + c.args[1] + "\" within " +
+                        std::to_string(limit_s).substr(0, 5) + " s (it is \"" + got + "\")");
+    d.Frames(1);
+  }
 }
 
 }  // namespace
@@ -236,6 +262,7 @@ ScriptReport RunScript(const Script& script, Driver& d,
           report.screenshots.push_back(screenshot(c.args[0]));
           break;
         case ScriptOp::kExpect: Expect(c, d); break;
+        case ScriptOp::kWaitUntil: WaitUntil(c, d); break;
       }
     } catch (const DriverError& e) {
       throw ScriptFailure(script.file + ":" + std::to_string(c.line) + ": " + e.what());

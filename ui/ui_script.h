@@ -17,6 +17,7 @@
 //   screenshot gallery_plots       write OUT/gallery_plots.png (name: letters, digits, _ . -)
 //   expect visible NAME            also: hidden, enabled, disabled, exists, absent
 //   expect state screen gallery    a value of the app state (see StateKeys())
+//   wait-until teacher.fit done 60 run frames until a state value is reached (limit: simulated s)
 #pragma once
 
 #include <functional>
@@ -31,7 +32,7 @@ class Driver;
 
 enum class ScriptOp {
   kScreen, kClick, kDoubleClick, kHover, kDrag, kScroll, kKey, kType,
-  kFrames, kSeconds, kSettle, kMoveAway, kScreenshot, kExpect,
+  kFrames, kSeconds, kSettle, kMoveAway, kScreenshot, kExpect, kWaitUntil,
 };
 
 // clang-format off

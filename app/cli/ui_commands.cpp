@@ -1,7 +1,9 @@
 // skilltrainer-cli screenshot | ui: the real UI off-screen (OSMesa), no display needed.
 //
-//   skilltrainer-cli screenshot --screen gallery [--size 1280x800] [--frames N] --out FILE.png
-//   skilltrainer-cli ui --script FILE --out DIR [--size 1280x800] [--screen NAME]
+//   skilltrainer-cli screenshot --screen gallery [--workspace DIR] [--skill NAME] [--device SPEC]
+//                               [--size 1280x800] [--frames N] --out FILE.png
+//   skilltrainer-cli ui --script FILE --out DIR [--size 1280x800] [--screen NAME] [--workspace DIR]
+//                       [--skill NAME] [--device SPEC]
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -17,10 +19,17 @@ namespace hst::cli {
 
 namespace {
 
+// what the app starts with: workspace, skill, device
+struct StartArgs {
+  std::string workspace;
+  std::string skill;
+  std::string device = "sim:mouse";
+};
+
 struct ScreenshotArgs {
   std::string screen = "gallery";
   std::string size = "1280x800";
-  std::string workspace;
+  StartArgs start;
   std::string out;
   int frames = 0;
   bool json = false;
@@ -31,7 +40,7 @@ struct UiArgs {
   std::string out;
   std::string size = "1280x800";
   std::string screen = "teacher";
-  std::string workspace;
+  StartArgs start;
   bool json = false;
 };
 
@@ -49,11 +58,16 @@ const CLI::Validator kScreen(
     "SCREEN");
 
 // the host for a headless run (arguments already validated), or an exception with the reason
-std::unique_ptr<app::UiHost> OpenHost(const std::string& screen, const std::string& size, const std::string& workspace) {
+std::unique_ptr<app::UiHost> OpenHost(const std::string& screen, const std::string& size, const StartArgs& start) {
   app::HostOptions options;
   app::ParseSize(size, &options.platform.width, &options.platform.height);
   options.initial = *app::InitialStateFor(screen);
-  options.initial.workspace_dir = workspace.empty() ? app::DefaultWorkspaceDir() : workspace;
+  options.initial.workspace_dir = start.workspace.empty() ? app::DefaultWorkspaceDir() : start.workspace;
+  options.initial.assets_dir = HST_ASSETS_DIR;
+  options.initial.start_device = start.device;
+  options.initial.teacher.skill.name = start.skill;
+  // virtual time: the servo loop steps with the frames, so a run repeats exactly
+  options.initial.realtime_devices = false;
   options.scale = 1.0f;
   auto host = std::make_unique<app::UiHost>();
   std::string error;
@@ -68,7 +82,7 @@ nlohmann::json RendererJson(app::UiHost& host) {
 }
 
 void RunScreenshot(const ScreenshotArgs& a) {
-  auto host = OpenHost(a.screen, a.size, a.workspace);
+  auto host = OpenHost(a.screen, a.size, a.start);
   // N fixed frames when asked (what the window app's --frames does), else until stable
   int frames = a.frames;
   if (frames > 0) {
@@ -94,7 +108,7 @@ void RunScreenshot(const ScreenshotArgs& a) {
 int RunUi(const UiArgs& a) {
   const ui::Script script = ui::LoadScript(a.script);  // syntax errors before any GL work
   std::filesystem::create_directories(a.out);
-  auto host = OpenHost(a.screen, a.size, a.workspace);
+  auto host = OpenHost(a.screen, a.size, a.start);
   try {
     const ui::ScriptReport r = host->RunScript(script, a.out);
     if (a.json) {
@@ -117,6 +131,16 @@ int RunUi(const UiArgs& a) {
 
 }  // namespace
 
+namespace {
+
+void AddStartOptions(CLI::App* sub, StartArgs* a) {
+  sub->add_option("--workspace", a->workspace, "workspace folder (default: $XDG_DATA_HOME/skilltrainer)");
+  sub->add_option("--skill", a->skill, "skill to open (default: the first in the workspace)");
+  sub->add_option("--device", a->device, "device connected at start (\"\" = none)")->capture_default_str();
+}
+
+}  // namespace
+
 void RegisterUiCommands(CLI::App& app) {
   auto shot = std::make_shared<ScreenshotArgs>();
   CLI::App* s = app.add_subcommand("screenshot", "render one screen of the UI off-screen (OSMesa) into a PNG");
@@ -124,7 +148,7 @@ void RegisterUiCommands(CLI::App& app) {
       ->check(kScreen)
       ->capture_default_str();
   s->add_option("--size", shot->size, "image size WxH")->check(kSize)->capture_default_str();
-  s->add_option("--workspace", shot->workspace, "workspace folder (default: $XDG_DATA_HOME/skilltrainer)");
+  AddStartOptions(s, &shot->start);
   s->add_option("--frames", shot->frames, "render exactly N frames first (default: until the picture is stable)")
       ->check(CLI::Range(1, 100000));
   s->add_option("--out", shot->out, "PNG file to write")->required();
@@ -140,7 +164,7 @@ void RegisterUiCommands(CLI::App& app) {
   u->add_option("--screen", ui_args->screen, std::string("screen to start on: ") + app::ScreenChoices())
       ->check(kScreen)
       ->capture_default_str();
-  u->add_option("--workspace", ui_args->workspace, "workspace folder (default: $XDG_DATA_HOME/skilltrainer)");
+  AddStartOptions(u, &ui_args->start);
   u->add_flag("--json", ui_args->json, "print one JSON object instead of text");
   u->callback([ui_args] {
     const int code = RunUi(*ui_args);

@@ -33,4 +33,5 @@ hst_target_defaults(hmm_compare_driver)
 # the UI frame benchmark renders the real UI off-screen: it needs the headless (OSMesa) library
 if(TARGET ui_frame_bench)
   target_link_libraries(ui_frame_bench PRIVATE hst_headless)
+  target_compile_definitions(ui_frame_bench PRIVATE HST_ASSETS_DIR="${HST_ASSETS_DIR}")
 endif()

@@ -52,7 +52,7 @@ TEST(WindowSmoke, FramesInTheWindowMatchTheOffScreenRender) {
   ASSERT_TRUE(HaveXvfb()) << "xvfb-run is missing (Debian packages xvfb and xauth)";
   const std::string out = TestOutputDir() + "/window_frames.png";
   std::filesystem::remove(out);
-  ASSERT_EQ(RunCommand(Xvfb() + "'" + HST_APP_PATH + "' --screen gallery --size 1280x800 --frames 6 --screenshot '" +
+  ASSERT_EQ(RunCommand(Xvfb() + "'" + HST_APP_PATH + "' --workspace '' --device '' --screen gallery --size 1280x800 --frames 6 --screenshot '" +
                 out + "'"),
             0);
   // off-screen: the same six idle frames (the driver's input starts idle) and the captured seventh
@@ -73,8 +73,8 @@ TEST(WindowSmoke, AScriptedSessionInTheWindowMatchesTheOffScreenOne) {
   const std::string win_dir = TestOutputDir() + "/window_script", off_dir = TestOutputDir() + "/offscreen_script";
   std::filesystem::remove_all(win_dir);
   std::filesystem::create_directories(off_dir);
-  ASSERT_EQ(RunCommand(Xvfb() + "'" + HST_APP_PATH + "' --size 1280x800 --script '" + script + "' --out '" +
-                win_dir + "'"),
+  ASSERT_EQ(RunCommand(Xvfb() + "'" + HST_APP_PATH + "' --workspace '' --device '' --size 1280x800 --script '" + script +
+                "' --out '" + win_dir + "'"),
             0);
   // the window app starts its script without warm-up frames: so does this one
   app::HostOptions options;
@@ -90,6 +90,36 @@ TEST(WindowSmoke, AScriptedSessionInTheWindowMatchesTheOffScreenOne) {
     ASSERT_FALSE(off.empty());
     EXPECT_TRUE(Identical(win_dir + "/" + name + ".png", off, StandardMasks(host.driver()))) << name;
   }
+}
+
+// teacher mode with a workspace and the simulated Falcon stepped in virtual time: the window and
+// the off-screen path see the same ticks, so the grip the mouse hand dragged is in the same place
+TEST(WindowSmoke, TeacherModeInTheWindowMatchesTheOffScreenOne) {
+  ASSERT_TRUE(HaveXvfb()) << "xvfb-run is missing (Debian packages xvfb and xauth)";
+  const std::string script = std::string(HST_TESTS_DIR) + "/scripts/window_teacher.txt";
+  const std::string win_dir = TestOutputDir() + "/window_teacher", off_dir = TestOutputDir() + "/offscreen_teacher";
+  const std::string win_ws = win_dir + "-workspace", off_ws = off_dir + "-workspace";
+  for (const std::string& d : {win_dir, off_dir, win_ws, off_ws}) std::filesystem::remove_all(d);
+  std::filesystem::create_directories(off_dir);
+  ASSERT_EQ(RunCommand(Xvfb() + "'" + HST_APP_PATH + "' --workspace '" + win_ws +
+                       "' --device sim:mouse --skill pull-left-right-forward --size 1280x800 --script '" + script +
+                       "' --out '" + win_dir + "'"),
+            0);
+  app::HostOptions options;
+  options.scale = 1.0f;
+  options.initial.workspace_dir = off_ws;
+  options.initial.assets_dir = HST_ASSETS_DIR;
+  options.initial.start_device = "sim:mouse";
+  options.initial.teacher.skill.name = "pull-left-right-forward";
+  app::UiHost host;
+  std::string error;
+  ASSERT_TRUE(host.Open(options, &error)) << error;
+  const ui::ScriptReport report = host.RunScript(ui::LoadScript(script), off_dir);
+  ASSERT_EQ(report.screenshots.size(), 1u);
+  const cv::Mat off = cv::imread(off_dir + "/teacher.png", cv::IMREAD_COLOR);
+  ASSERT_FALSE(off.empty());
+  EXPECT_TRUE(Identical(win_dir + "/teacher.png", off, StandardMasks(host.driver())));
+  for (const std::string& d : {win_ws, off_ws}) std::filesystem::remove_all(d);
 }
 
 }  // namespace

@@ -1,0 +1,280 @@
+#include "core/workspace.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <system_error>
+
+#include "core/atomic_file.h"
+#include "core/csv_io.h"
+#include "core/error.h"
+#include "core/model_io.h"
+
+namespace hst::core {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::size_t kMaxNameLength = 64;
+constexpr std::size_t kMaxNotesBytes = 1u << 20;
+
+bool NameCharacter(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == ' ' || c == '.' || c == '_' || c == '-';
+}
+
+// the folders of `dir` whose names are valid, sorted; missing dir = none
+std::vector<std::string> ValidSubfolders(const fs::path& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (it->is_directory(ec) && !NameProblem(name)) names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// the .csv stems of `dir` with valid names, sorted by byte order
+std::vector<std::string> CsvStems(const fs::path& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const fs::path& p = it->path();
+    if (p.extension() != ".csv" || !it->is_regular_file(ec)) continue;
+    const std::string stem = p.stem().string();
+    if (!NameProblem(stem)) names.push_back(stem);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// NN of "demo_NN" (0 when the name has another form)
+int DemoNumber(const std::string& stem) {
+  if (stem.rfind("demo_", 0) != 0 || stem.size() == 5) return 0;
+  int n = 0;
+  for (std::size_t i = 5; i < stem.size(); ++i) {
+    if (!std::isdigit(static_cast<unsigned char>(stem[i])) || n > 1'000'000) return 0;
+    n = n * 10 + (stem[i] - '0');
+  }
+  return n;
+}
+
+void CreateFolder(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir.string(), 0, 0, "cannot create the folder: " + ec.message());
+}
+
+void MoveFile(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  fs::rename(from, to, ec);
+  if (ec) throw InputError(from.string(), 0, 0, "cannot move it to " + to.string() + ": " + ec.message());
+}
+
+}  // namespace
+
+std::optional<std::string> NameProblem(std::string_view name) {
+  if (name.empty()) return "it is empty";
+  if (name.size() > kMaxNameLength) return "it is longer than 64 characters";
+  for (char c : name) {
+    if (c == '/' || c == '\\') return "it may not contain '/' or '\\'";
+    if (!NameCharacter(c)) return "use letters, digits, space, '.', '_' or '-' only";
+  }
+  if (!std::isalnum(static_cast<unsigned char>(name.front()))) return "it must start with a letter or digit";
+  if (name.back() == ' ' || name.back() == '.') return "it may not end with a space or '.'";
+  return std::nullopt;
+}
+
+void ValidateName(std::string_view name, std::string_view what) {
+  if (const auto problem = NameProblem(name))
+    throw InputError(std::string(what) + " name \"" + std::string(name) + "\": " + *problem);
+}
+
+Workspace::Workspace(std::string root) : root_(std::move(root)) {}
+
+WorkspaceInit Workspace::Initialise(const std::string& assets_dir) const {
+  WorkspaceInit init;
+  std::error_code ec;
+  const fs::path root(root_), skills = root / "skills";
+  init.created = !fs::exists(root, ec);
+  const bool first_start = !fs::exists(skills, ec);
+  for (const fs::path& dir : {root, skills, root / "trainees"}) {
+    fs::create_directories(dir, ec);
+    if (ec) {
+      init.problems.push_back(dir.string() + ": cannot create the folder: " + ec.message());
+      return init;
+    }
+  }
+  if (!first_start) return init;
+  // first start: the bundled example skills, so there is something to look at
+  for (const std::string& name : ValidSubfolders(fs::path(assets_dir) / "skills")) {
+    const fs::path source = fs::path(assets_dir) / "skills" / name / "demos.csv";
+    try {
+      CsvReadOptions options;
+      options.channels = {"x", "y", "z"};
+      const DemoSet set = ReadDemoSet(source.string(), options);
+      WriteDemoSetFolder(DemosDir(name), set);
+      init.copied_skills.push_back(name);
+    } catch (const InputError& e) {
+      init.problems.push_back(std::string("bundled skill \"") + name + "\" not copied: " + e.what());
+    }
+  }
+  return init;
+}
+
+std::string Workspace::SkillDir(std::string_view skill) const {
+  ValidateName(skill, "skill");
+  return (fs::path(root_) / "skills" / std::string(skill)).string();
+}
+
+std::string Workspace::DemosDir(std::string_view skill) const { return SkillDir(skill) + "/demos"; }
+std::string Workspace::ModelPath(std::string_view skill) const { return SkillDir(skill) + "/model.json"; }
+std::string Workspace::NotesPath(std::string_view skill) const { return SkillDir(skill) + "/notes.txt"; }
+
+std::string Workspace::TraineeDir(std::string_view trainee) const {
+  ValidateName(trainee, "trainee");
+  return (fs::path(root_) / "trainees" / std::string(trainee)).string();
+}
+
+std::vector<std::string> Workspace::SkillNames() const { return ValidSubfolders(fs::path(root_) / "skills"); }
+std::vector<std::string> Workspace::TraineeNames() const { return ValidSubfolders(fs::path(root_) / "trainees"); }
+
+void Workspace::CreateSkill(std::string_view skill) const {
+  const fs::path dir = SkillDir(skill);
+  std::error_code ec;
+  if (fs::exists(dir, ec)) throw InputError("a skill named \"" + std::string(skill) + "\" exists already");
+  CreateFolder(dir / "demos");
+}
+
+void Workspace::CreateTrainee(std::string_view trainee) const {
+  const fs::path dir = TraineeDir(trainee);
+  std::error_code ec;
+  if (fs::exists(dir, ec)) throw InputError("a trainee named \"" + std::string(trainee) + "\" exists already");
+  CreateFolder(dir);
+}
+
+Demonstration LoadDemoFile(const std::string& path) {
+  CsvReadOptions options;
+  options.input_column = "t";
+  options.channels = {"x", "y", "z"};
+  DemoSet set = ReadDemoSet(path, options);
+  if (set.demo_count() != 1)
+    throw InputError(path, 0, 0, "holds " + std::to_string(set.demo_count()) + " demonstrations, expected one");
+  return std::move(set.demos.front());
+}
+
+SkillContents Workspace::LoadSkill(std::string_view skill) const {
+  const fs::path dir = SkillDir(skill);
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError("there is no skill \"" + std::string(skill) + "\" in " + root_);
+  SkillContents out;
+  out.name = std::string(skill);
+  out.demos.input_name = "t";
+  out.demos.channels = {"x", "y", "z"};
+  for (const std::string& stem : CsvStems(dir / "demos")) {
+    const std::string path = (dir / "demos" / (stem + ".csv")).string();
+    try {
+      Demonstration demo = LoadDemoFile(path);
+      const int T = demo.samples();
+      out.files.push_back({stem, path, T, demo.input(T - 1) - demo.input(0)});
+      out.demos.demos.push_back(std::move(demo));
+    } catch (const InputError& e) {
+      out.problems.push_back(std::string("skipped ") + e.what());
+    }
+  }
+  const std::string model = ModelPath(skill);
+  if (fs::exists(model, ec)) {
+    try {
+      out.model = LoadSkillModel(model);
+    } catch (const InputError& e) {
+      out.problems.push_back(std::string("model not loaded: ") + e.what());
+    }
+  }
+  const std::string notes = NotesPath(skill);
+  if (fs::exists(notes, ec)) {
+    try {
+      out.notes = ReadFileLimited(notes, kMaxNotesBytes);
+    } catch (const InputError& e) {
+      out.problems.push_back(std::string("notes not loaded: ") + e.what());
+    }
+  }
+  return out;
+}
+
+std::string Workspace::NextDemoPath(std::string_view skill) const {
+  const fs::path dir = SkillDir(skill);
+  int highest = 0;
+  for (const fs::path& sub : {dir / "demos", dir / "trash"})
+    for (const std::string& stem : CsvStems(sub)) highest = std::max(highest, DemoNumber(stem));
+  CreateFolder(dir / "demos");
+  std::string number = std::to_string(highest + 1);
+  if (number.size() < 2) number.insert(0, "0");
+  return (dir / "demos" / ("demo_" + number + ".csv")).string();
+}
+
+std::string Workspace::DiscardDemo(std::string_view skill, std::string_view demo) const {
+  ValidateName(demo, "demo");
+  const fs::path dir = SkillDir(skill);
+  const fs::path from = dir / "demos" / (std::string(demo) + ".csv");
+  std::error_code ec;
+  if (!fs::exists(from, ec)) throw InputError(from.string(), 0, 0, "no such demonstration");
+  CreateFolder(dir / "trash");
+  // never overwrite an earlier discarded file of the same name
+  fs::path to = dir / "trash" / (std::string(demo) + ".csv");
+  for (int i = 2; fs::exists(to, ec); ++i) to = dir / "trash" / (std::string(demo) + "~" + std::to_string(i) + ".csv");
+  MoveFile(from, to);
+  return to.string();
+}
+
+void Workspace::RestoreDemo(std::string_view skill, std::string_view demo) const {
+  ValidateName(demo, "demo");
+  const fs::path dir = SkillDir(skill);
+  const fs::path to = dir / "demos" / (std::string(demo) + ".csv");
+  std::error_code ec;
+  if (fs::exists(to, ec)) throw InputError(to.string(), 0, 0, "exists already; rename it first");
+  // the newest discard of that name: demo~N with the highest N, else demo
+  fs::path from = dir / "trash" / (std::string(demo) + ".csv");
+  if (!fs::exists(from, ec)) throw InputError(from.string(), 0, 0, "no such discarded demonstration");
+  for (int i = 2;; ++i) {
+    const fs::path next = dir / "trash" / (std::string(demo) + "~" + std::to_string(i) + ".csv");
+    if (!fs::exists(next, ec)) break;
+    from = next;
+  }
+  MoveFile(from, to);
+}
+
+std::vector<std::string> Workspace::DiscardedDemos(std::string_view skill) const {
+  std::vector<std::string> names;
+  std::error_code ec;
+  const fs::path dir = fs::path(SkillDir(skill)) / "trash";
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->path().extension() != ".csv") continue;
+    std::string stem = it->path().stem().string();
+    stem = stem.substr(0, stem.find('~'));
+    if (!NameProblem(stem) && std::find(names.begin(), names.end(), stem) == names.end()) names.push_back(stem);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+void Workspace::RenameDemo(std::string_view skill, std::string_view demo, std::string_view new_name) const {
+  ValidateName(demo, "demo");
+  ValidateName(new_name, "demo");
+  const fs::path dir = fs::path(SkillDir(skill)) / "demos";
+  const fs::path from = dir / (std::string(demo) + ".csv"), to = dir / (std::string(new_name) + ".csv");
+  std::error_code ec;
+  if (!fs::exists(from, ec)) throw InputError(from.string(), 0, 0, "no such demonstration");
+  if (fs::exists(to, ec)) throw InputError(to.string(), 0, 0, "a demonstration of that name exists already");
+  MoveFile(from, to);
+}
+
+void Workspace::SaveModel(std::string_view skill, const SkillModel& model) const {
+  SaveSkillModel(ModelPath(skill), model);
+}
+
+void Workspace::SaveNotes(std::string_view skill, std::string_view notes) const {
+  WriteFileAtomic(NotesPath(skill), notes);
+}
+
+}  // namespace hst::core
