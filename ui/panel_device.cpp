@@ -130,8 +130,11 @@ std::optional<Eigen::Vector3d> GripPad(const char* automation_name, const Device
   dl->AddLine(ImVec2(p0.x + size.x * 0.5f, p0.y), ImVec2(p0.x + size.x * 0.5f, p0.y + size.y), IM_COL32(70, 74, 84, 255));
   dl->AddLine(ImVec2(p0.x, p0.y + size.y * 0.5f), ImVec2(p0.x + size.x, p0.y + size.y * 0.5f), IM_COL32(70, 74, 84, 255));
   const ImVec2 grip = to_px(d.p_D_m), target = to_px(d.hand_target_D_m);
-  dl->AddLine(ImVec2(target.x - 5, target.y), ImVec2(target.x + 5, target.y), plot::palette::kOrange, 1.5f);
-  dl->AddLine(ImVec2(target.x, target.y - 5), ImVec2(target.x, target.y + 5), plot::palette::kOrange, 1.5f);
+  if (d.mouse_hand) {
+    // where the mouse hand is told to go
+    dl->AddLine(ImVec2(target.x - 5, target.y), ImVec2(target.x + 5, target.y), plot::palette::kOrange, 1.5f);
+    dl->AddLine(ImVec2(target.x, target.y - 5), ImVec2(target.x, target.y + 5), plot::palette::kOrange, 1.5f);
+  }
   // the grip's depth as the dot's size: nearer the user (larger x), larger
   const double depth = std::clamp((d.p_D_m.x() - lo.x()) / (hi.x() - lo.x()), 0.0, 1.0);
   dl->AddCircleFilled(grip, 3.0f + 4.0f * static_cast<float>(depth),

@@ -134,7 +134,8 @@ void DemoList(const Snapshot& s, TeacherView* view, Intents* out, float height) 
   }
   Expose("teacher.rename");
   ImGui::SameLine();
-  if (ImGui::Button("Replay on device")) out->teacher.replay_demo = name;
+  if (ImGui::Button("Replay")) out->teacher.replay_demo = name;
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("play it back on the device (record-and-replay)");
   Expose("teacher.replay");
   ImGui::EndDisabled();
   ImGui::SameLine();
@@ -365,9 +366,8 @@ void BicPlot(const Snapshot& s, ImVec2 size) {
       plot::Text(kx, 0.5 * (bic.front() + ky), label.c_str(), {6, 0}, plot::palette::kYellow);
     }
   } else {
-    const double x = 0.5, y = 0.5;
-    plot::Text(x, y, t.skill.model ? "this model has no K sweep" : "fit a model to see BIC against K", {-60, 0},
-               IM_COL32(160, 160, 160, 255));
+    const char* text = t.skill.model ? "no K sweep in this model" : "fit to see BIC against K";
+    plot::Text(0.5, 0.5, text, {-0.5f * ImGui::CalcTextSize(text).x, 0}, IM_COL32(160, 160, 160, 255));
   }
   plot::End();
 }

@@ -96,9 +96,10 @@ void TeacherController::RefreshDeviceList(AppState* state) {
   dev::DeviceFactoryOptions options;
   options.assets_dir = state->assets_dir;
   state->device.choices.clear();
+  // templates like replay:<file> are not something to click; replaying a demonstration is offered
+  // from the demo list (record-and-replay)
   for (const dev::DeviceListing& l : dev::ListDevices(options))
-    state->device.choices.push_back({l.spec, l.description, l.available, l.note});
-  // replaying a demonstration is offered from the demo list (record-and-replay), not as a device
+    if (l.spec.find('<') == std::string::npos) state->device.choices.push_back({l.spec, l.description, l.available, l.note});
 }
 
 void TeacherController::ConnectDevice(const std::string& spec, AppState* state) {

@@ -154,10 +154,17 @@ TEST_F(WorkspaceTest, ModelAndNotesRoundTripAtomically) {
 }
 
 TEST_F(WorkspaceTest, AReadOnlyWorkspaceIsReportedNotFatal) {
-  if (::geteuid() == 0) GTEST_SKIP() << "root ignores permissions";
-  fs::create_directories(root_);
-  fs::permissions(root_, fs::perms::owner_read | fs::perms::owner_exec);
-  Workspace ws(root_.string());
+  // read-only by permissions (ignored by root), or a workspace under a plain file (fails for anyone)
+  fs::path root = root_;
+  if (::geteuid() == 0) {
+    fs::create_directories(root_);
+    std::ofstream(root_ / "plain-file") << "x";
+    root = root_ / "plain-file" / "workspace";
+  } else {
+    fs::create_directories(root_);
+    fs::permissions(root_, fs::perms::owner_read | fs::perms::owner_exec);
+  }
+  Workspace ws(root.string());
   const WorkspaceInit init = ws.Initialise(HST_ASSETS_DIR);
   ASSERT_EQ(init.problems.size(), 1u);
   EXPECT_NE(init.problems[0].find("cannot create"), std::string::npos) << init.problems[0];

@@ -32,6 +32,19 @@ int CountNear(const cv::Mat& bgr, const cv::Rect& rect, ImU32 rgb, int tol) {
   return n;
 }
 
+// pixels in the model's colours (the GMM's bluish green, the GMR tube's yellow, blended): green at
+// least as strong as red, clearly more than blue; the orange demos and the grey box are not
+int CountModelColoured(const cv::Mat& bgr, const cv::Rect& rect) {
+  int n = 0;
+  const cv::Mat roi = bgr(rect & cv::Rect(0, 0, bgr.cols, bgr.rows));
+  for (int y = 0; y < roi.rows; ++y)
+    for (int x = 0; x < roi.cols; ++x) {
+      const cv::Vec3b p = roi.at<cv::Vec3b>(y, x);
+      if (p[1] > 110 && p[1] + 10 >= p[2] && p[0] + 20 < p[1]) ++n;
+    }
+  return n;
+}
+
 class TeacherSession : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -121,13 +134,14 @@ TEST_F(TeacherSession, RecordsFitsSavesAndShowsWhatAPersonWouldSee) {
     SCOPED_TRACE("the demo is drawn while it is recorded");
     const cv::Mat recording = Shot("teacher-recording");
     ASSERT_FALSE(recording.empty());
-    // the live path in orange in the 3-D view; no model yet, so no yellow GMR mean
+    // the live path in orange in the 3-D view; no model yet, so nothing in the model's colours
+    // but the small axis triad
     EXPECT_GT(CountNear(recording, scene, ui::plot::palette::kOrange, 40), 60);
-    EXPECT_LT(CountNear(recording, scene, ui::plot::palette::kYellow, 20), 10);
+    EXPECT_LT(CountModelColoured(recording, scene), 100);
   }
   {
     SCOPED_TRACE("after the fit the tube and the BIC curve are on screen");
-    EXPECT_GT(CountNear(teacher, scene, ui::plot::palette::kYellow, 30), 150) << "the GMR mean inside its tube";
+    EXPECT_GT(CountModelColoured(teacher, scene), 200) << "the GMM ellipsoids and the GMR tube";
     EXPECT_TRUE(host_->driver().Exists("teacher.bic.series.BIC"));
     EXPECT_TRUE(host_->driver().Item("teacher.bic.series.K*").visible);
     EXPECT_TRUE(host_->driver().Item("teacher.xyz.series.x").visible);
