@@ -15,12 +15,16 @@ constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitBadInput = 3;
 
+// fit | select (app/cli/learning_commands.cpp)
+void RegisterLearningCommands(CLI::App& app);
 // reproduce | score (app/cli/reproduce_commands.cpp)
 void RegisterReproduceCommands(CLI::App& app);
 // align | hmm | gmra (app/cli/sequence_commands.cpp)
 void RegisterSequenceCommands(CLI::App& app);
 // gesture perform | show (app/cli/gesture_commands.cpp)
 void RegisterGestureCommands(CLI::App& app);
+// demo: the learner end to end on the example skills (app/cli/demo_command.cpp)
+void RegisterDemoCommand(CLI::App& app);
 // falcon encode | decode | ik | fk | torque | probe | bringup (app/cli/falcon_commands.cpp)
 void RegisterFalconCommands(CLI::App& app);
 // skilltrainer-cli spin demos|run|catch|ilc|gaiting|study|marker (app/cli/spin_commands.cpp)

@@ -9,9 +9,11 @@ int main(int argc, char** argv) {
   CLI::App app{"Haptic Skill Trainer command line: learn, reproduce and score hand-movement skills"};
   app.set_version_flag("--version", "skilltrainer-cli 0.1.0");
   app.require_subcommand(0, 1);
+  hst::cli::RegisterLearningCommands(app);
   hst::cli::RegisterReproduceCommands(app);
   hst::cli::RegisterSequenceCommands(app);
   hst::cli::RegisterGestureCommands(app);
+  hst::cli::RegisterDemoCommand(app);
   hst::cli::RegisterFalconCommands(app);
   hst::cli::RegisterSpinCommands(app);
   hst::cli::RegisterUiCommands(app);
