@@ -121,6 +121,7 @@ TEST_F(LearningCli, FitUsageAndBadInputExitCodes) {
   run = Run({"fit", File("tiny.csv"), "--init", File("other.json"), "--out", File("m.json")});
   EXPECT_EQ(run.exit_code, 3);
   EXPECT_NE(run.err.find("other.json"), std::string::npos) << run.err;
+  EXPECT_EQ(Run({"fit", File("tiny.csv"), "--init", File("other.json"), "--select", "bic", "--out", File("m.json")}).exit_code, 2);
   EXPECT_NE(run.err.find("differ from the data's columns (t,x)"), std::string::npos) << run.err;
   EXPECT_FALSE(std::filesystem::exists(File("m.json")));
 }
