@@ -5,9 +5,12 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/gesture.h"
+#include "devices/expert_hand.h"
 #include "devices/falcon_usb_device.h"
 #include "devices/mouse_hand.h"
 #include "devices/novice_hand.h"
+#include "devices/replay_device.h"
 
 namespace hst::dev {
 
@@ -62,6 +65,54 @@ std::unique_ptr<HapticDevice> MakeNovice(const std::string& spec, const std::str
                                            std::make_unique<NoviceHand>(profile, static_cast<std::uint64_t>(seed)));
 }
 
+// a gesture name under assets_dir/gestures, or a path to a gesture file
+std::string GesturePath(const std::string& spec, const std::string& name, const DeviceFactoryOptions& options) {
+  if (name.empty()) Reject(spec, "no gesture given");
+  const bool is_path = name.find('/') != std::string::npos || std::filesystem::path(name).extension() == ".json";
+  if (is_path) return name;
+  const std::filesystem::path file = std::filesystem::path(options.assets_dir) / "gestures" / (name + ".json");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    std::string names;
+    for (const std::string& g : GestureNames(options.assets_dir)) names += (names.empty() ? "" : ", ") + g;
+    Reject(spec, "no gesture '" + name + "' in " + (std::filesystem::path(options.assets_dir) / "gestures").string() +
+                     " (gestures: " + (names.empty() ? "none" : names) + ")");
+  }
+  return file.string();
+}
+
+// the expert's demonstrations drawn before the run (nothing allocates on the servo thread):
+// demo i follows core::PlanPerformance with core::DemoSeed(seed, i), as `gesture perform` does
+std::unique_ptr<HapticDevice> MakeExpert(const std::string& spec, const std::string& name,
+                                         const DeviceFactoryOptions& options) {
+  const core::Gesture gesture = core::LoadGesture(GesturePath(spec, name, options));
+  if (options.performances < 1) Reject(spec, "the scripted expert needs at least one performance to prepare");
+  std::vector<core::ReferenceTrajectory> performances;
+  for (int i = 0; i < options.performances; ++i) {
+    const core::GesturePath path = core::PlanPerformance(gesture, core::HumanVariability{}, core::DemoSeed(options.seed, i));
+    const core::Performance sampled = path.Sample(1000.0);
+    performances.push_back(core::ReferenceTrajectory::FromSamples(sampled.t_s, sampled.p_m));
+  }
+  return std::make_unique<SimulatedFalcon>(options.simulation, std::make_unique<ExpertHand>(std::move(performances)));
+}
+
+// replay:<file>[#<demo>]
+std::unique_ptr<HapticDevice> MakeReplay(const std::string& spec, const DeviceFactoryOptions& options) {
+  std::string file = spec.substr(7);
+  long demo = 0;
+  const std::size_t hash = file.rfind('#');
+  if (hash != std::string::npos) {
+    if (!ParseCount(file.substr(hash + 1), 1000000, &demo) || demo < 1) {
+      Reject(spec, "the demo after '#' must be a number from 1, got '" + file.substr(hash + 1) + "'");
+    }
+    file.resize(hash);
+  }
+  if (file.empty()) Reject(spec, "no file given");
+  ReplayOptions replay;
+  replay.loop = options.replay_loop;
+  return std::make_unique<ReplayDevice>(LoadReplayTrack(file, static_cast<int>(demo), replay), replay);
+}
+
 }  // namespace
 
 std::vector<std::string> GestureNames(const std::string& assets_dir) {
@@ -79,7 +130,7 @@ std::unique_ptr<HapticDevice> MakeDevice(const std::string& spec, const DeviceFa
   if (spec == "sim") return std::make_unique<SimulatedFalcon>(options.simulation);
   if (spec == "sim:mouse") return std::make_unique<SimulatedFalcon>(options.simulation, std::make_unique<MouseHand>());
   if (spec.rfind("sim:expert:", 0) == 0 || spec == "sim:expert") {
-    Reject(spec, "the scripted expert needs core/gesture.h, which is not in this build yet");
+    return MakeExpert(spec, spec.size() > 11 ? spec.substr(11) : "", options);
   }
   if (spec.rfind("sim:novice:", 0) == 0 || spec == "sim:novice") {
     return MakeNovice(spec, spec.size() > 11 ? spec.substr(11) : "", options);
@@ -94,7 +145,7 @@ std::unique_ptr<HapticDevice> MakeDevice(const std::string& spec, const DeviceFa
     falcon.firmware_path = options.firmware_path;
     return std::make_unique<FalconUsbDevice>(falcon);
   }
-  if (spec.rfind("replay:", 0) == 0) Reject(spec, "replay needs core/csv_io.h, which is not in this build yet");
+  if (spec.rfind("replay:", 0) == 0) return MakeReplay(spec, options);
   Reject(spec, spec.empty() ? "no device given" : "unknown device");
 }
 
@@ -131,6 +182,8 @@ std::vector<DeviceListing> ListDevices(const DeviceFactoryOptions& options) {
                     "scripted novice, profile '" + p.name + "' (add :<seed> for another novice of this kind)", true,
                     ""});
   }
+  list.push_back({"replay:<file>[#<demo>]", "replay", "plays a recording (or one demo of a demo set) back as device input",
+                  true, ""});
   return list;
 }
 

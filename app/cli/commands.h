@@ -25,6 +25,8 @@ void RegisterGestureCommands(CLI::App& app);
 void RegisterFalconCommands(CLI::App& app);
 // skilltrainer-cli spin demos|run|catch|ilc|gaiting|study|marker (app/cli/spin_commands.cpp)
 void RegisterSpinCommands(CLI::App& app);
+// devices | record | guide: haptic devices through the 1 kHz servo loop (app/cli/device_commands.cpp)
+void RegisterDeviceCommands(CLI::App& app);
 // screenshot, ui: the real UI off-screen (app/cli/ui_commands.cpp)
 void RegisterUiCommands(CLI::App& app);
 

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   hst::cli::RegisterSequenceCommands(app);
   hst::cli::RegisterGestureCommands(app);
   hst::cli::RegisterFalconCommands(app);
+  hst::cli::RegisterDeviceCommands(app);
   hst::cli::RegisterSpinCommands(app);
   hst::cli::RegisterUiCommands(app);
 
