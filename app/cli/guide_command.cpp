@@ -161,7 +161,10 @@ void RunGuide(const GuideOptions& o) {
   device->Close();
   const std::string write_error = recorder.TakeError();
   if (!write_error.empty()) throw std::runtime_error("writing the trial: " + write_error);
-  if (!fault.empty()) throw std::runtime_error("the safety filter stopped the guidance: " + fault);
+  if (!fault.empty()) {
+    throw std::runtime_error("the safety filter stopped the guidance at " + Fixed(last.t_s, 3) + " s: " + fault + "; " +
+                             LoopLine(last, realtime, loop.realtime_scheduling()));
+  }
   if (last.guidance.phase != core::GuidancePhase::kDone || !followed) {
     throw std::runtime_error("the guidance did not finish (phase " + std::string(core::GuidancePhaseName(last.guidance.phase)) +
                              " at " + Fixed(last.t_s, 2) + " s)");

@@ -71,7 +71,7 @@ class CoreLoad {
 void BM_ServoLoopRealtime(benchmark::State& state) {
   const int load = static_cast<int>(state.range(0));
   const double spin_s = static_cast<double>(state.range(1)) * 1e-6;
-  const double run_s = 5.0;
+  const double run_s = 10.0;  // 10 000 ticks per configuration
   std::vector<double> intervals_s;
   hst::dev::LoopStats stats;
   bool realtime = false;
