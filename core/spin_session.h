@@ -10,6 +10,7 @@
 
 #include "core/catch_delay_ilc.h"
 #include "core/demo_set.h"
+#include "core/model_selection.h"
 #include "core/spin_controller.h"
 #include "core/spin_params.h"
 #include "core/spin_reference.h"
@@ -61,13 +62,6 @@ struct LearnedProfile {
   double fit_seconds = 0.0;
 };
 
-// one row of a component-count sweep, every criterion side by side
-struct SelectionRow {
-  int K = 0;
-  double loglik = 0.0;
-  double aic = 0.0, bic = 0.0, caic = 0.0, bic_lambda = 0.0;
-};
-
 // Table 4.1: spinning without catching
 struct SpinRow {
   std::string method;                    // profile (or "expert")
@@ -94,7 +88,10 @@ struct SpinSession {
   DemoSet demos;                         // M demos: t -> q11 q12 q21 q22 fn1 ft1 fn2 ft2
   std::vector<SpinTimeline> demo_timelines;   // each demo's phase times
   std::vector<TrialOutcome> demo_outcomes;    // what each demonstration achieved
-  std::vector<SelectionRow> selection;   // the GMM component sweep on the demos
+  std::vector<CriterionRow> selection;   // the GMM component sweep on the demos, every criterion
+  ChosenK chosen_k;                      // the K each criterion picks
+  int K = 0;                             // the K the learners used
+  std::string k_reason;                  // ... and why
   std::vector<LearnedProfile> profiles;
   std::vector<SpinRow> spin_table;       // Table 4.1
   std::string catch_profile;             // the profile used for catching (the fastest)

@@ -23,7 +23,7 @@ void RegisterSequenceCommands(CLI::App& app);
 void RegisterGestureCommands(CLI::App& app);
 // falcon encode | decode | ik | fk | torque | probe | bringup (app/cli/falcon_commands.cpp)
 void RegisterFalconCommands(CLI::App& app);
-// skilltrainer-cli spin demos|run|catch|ilc|gaiting|study|marker (app/cli/spin_commands.cpp)
+// skilltrainer-cli spin demos|fit|run|catch|ilc|gaiting|study|marker (app/cli/spin_commands.cpp)
 void RegisterSpinCommands(CLI::App& app);
 // screenshot, ui: the real UI off-screen (app/cli/ui_commands.cpp)
 void RegisterUiCommands(CLI::App& app);

@@ -4,6 +4,7 @@
 
 #include "core/finger_gaiting.h"
 #include "core/scripted_expert.h"
+#include "core/spin_profiles.h"
 #include "core/spin_random.h"
 
 namespace hst::spin {
@@ -19,15 +20,10 @@ std::uint64_t TrialSeed(std::uint64_t seed, int i) {
 
 }  // namespace
 
-const std::vector<std::string>& DemoChannels() {
-  static const std::vector<std::string> names{"q11", "q12", "q21", "q22", "fn1", "ft1", "fn2", "ft2"};
-  return names;
-}
-
 DemoRecording RecordDemonstrations(SpinModel& model, const core::SpinParams& params, int M,
                                    std::uint64_t seed) {
   DemoRecording rec;
-  rec.demos.channels = DemoChannels();
+  rec.demos.channels = core::SpinChannels();
   core::SpinRandom styles(seed);
   for (int m = 0; m < M; ++m) {
     const core::ExpertStyle style = core::DrawExpertStyle(params, styles);

@@ -16,19 +16,16 @@
 
 namespace hst::spin {
 
-// the demonstration channels: 4 joint angles (rad) then the 4 tip forces (N) in the contact
-// frame (normal into the disk, tangential clockwise), sampled at 1 kHz over the window
-const std::vector<std::string>& DemoChannels();
-
 // clang-format off
 struct DemoRecording {
-  core::DemoSet demos;                          // M demos of T samples: t -> DemoChannels()
+  core::DemoSet demos;                          // M demos of T samples: t -> core::SpinChannels()
   std::vector<core::SpinTimeline> timelines;    // each demo's phase times
   std::vector<core::TrialOutcome> outcomes;     // what each demo did to the disk
 };
 // clang-format on
 
-// M demonstrations by the scripted expert with demo-to-demo style variability (thesis: M = 4,
+// M demonstrations by the scripted expert: 4 joint angles (rad) then the 4 tip forces (N) in
+// the contact frame (normal into the disk, tangential clockwise) at 1 kHz over the window with demo-to-demo style variability (thesis: M = 4,
 // T = 3000 at 1 kHz), seeded
 DemoRecording RecordDemonstrations(SpinModel& model, const core::SpinParams& params, int M,
                                    std::uint64_t seed);

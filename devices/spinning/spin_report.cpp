@@ -8,7 +8,10 @@
 #include <filesystem>
 #include <sstream>
 
+#include "core/atomic_file.h"
+#include "core/csv_io.h"
 #include "core/error.h"
+#include "core/spin_profiles.h"
 #include "devices/spinning/spin_files.h"
 #include "devices/spinning/spin_plot.h"
 
@@ -84,9 +87,11 @@ std::string SessionJson(const core::SpinSession& s, const CameraCheck& camera, d
                      {"angle_at_end_deg", s.demo_outcomes[m].final_deg}});
   j["demos"] = {{"M", s.demos.demo_count()}, {"channels", s.demos.channels}, {"each", demos}};
   Json selection = Json::array();
-  for (const core::SelectionRow& r : s.selection)
+  for (const core::CriterionRow& r : s.selection)
     selection.push_back({{"K", r.K}, {"loglik", r.loglik}, {"aic", r.aic}, {"bic", r.bic}, {"caic", r.caic}, {"bic_lambda", r.bic_lambda}});
   j["selection"] = selection;
+  j["chosen_K"] = {{"aic", s.chosen_k.aic}, {"bic", s.chosen_k.bic}, {"caic", s.chosen_k.caic},
+                   {"bic_lambda", s.chosen_k.bic_lambda}, {"used", s.K}, {"reason", s.k_reason}};
   Json profiles = Json::array();
   for (const core::LearnedProfile& p : s.profiles)
     profiles.push_back({{"method", p.method}, {"K", p.K}, {"k_criterion", p.k_criterion},
@@ -248,7 +253,7 @@ Image SelectionFigure(const core::SpinSession& s) {
     ser->rgb = PlotColour(c++);
     ser->markers = true;
   }
-  for (const core::SelectionRow& r : s.selection) {
+  for (const core::CriterionRow& r : s.selection) {
     for (auto [ser, v] : {std::pair{&aic, r.aic}, std::pair{&bic, r.bic}, std::pair{&caic, r.caic}, std::pair{&bicl, r.bic_lambda}}) {
       ser->x.push_back(r.K);
       ser->y.push_back(v);
@@ -279,9 +284,12 @@ std::string StudyMarkdown(const core::SpinSession& s, const CameraCheck& camera,
   if (!s.selection.empty()) {
     md << "## Number of Gaussians\n\nEM on the demonstrations (t + 4 angles + 4 forces) for each K; the thesis chose "
           "K = 5 by BIC_lambda with lambda = 0.01.\n\n| K | log L | AIC | BIC | CAIC | BIC_lambda |\n|---|---|---|---|---|---|\n";
-    for (const core::SelectionRow& r : s.selection)
+    for (const core::CriterionRow& r : s.selection)
       md << "| " << r.K << " | " << Num(r.loglik, 0) << " | " << Num(r.aic, 0) << " | " << Num(r.bic, 0) << " | "
          << Num(r.caic, 0) << " | " << Num(r.bic_lambda, 0) << " |\n";
+    md << "\nChosen K: AIC " << s.chosen_k.aic << ", BIC " << s.chosen_k.bic << ", CAIC " << s.chosen_k.caic
+       << ", BIC_lambda " << s.chosen_k.bic_lambda << "; the learners used **K = " << s.K << "** (" << s.k_reason
+       << "). The paper's direction-change estimate reads turns of a 3-D hand path and does not apply to joint angles.\n";
     md << "\n![criteria](fig_selection.png)\n\n";
   }
   if (!s.profiles.empty()) {
@@ -351,97 +359,105 @@ std::string StudyMarkdown(const core::SpinSession& s, const CameraCheck& camera,
   return md.str();
 }
 
+namespace {
+
+// writes files into one folder (created on first use) and keeps their names
+class FolderWriter {
+ public:
+  explicit FolderWriter(std::string dir) : dir_(std::move(dir)) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir_, ec);
+    if (ec) throw core::InputError(dir_, 0, 0, "cannot create the folder: " + ec.message());
+  }
+  void Text(const std::string& name, const std::string& body) {
+    core::WriteFileAtomic(dir_ + "/" + name, body);
+    written_.push_back(name);
+  }
+  void Png(const std::string& name, const Image& image) {
+    WritePngAtomic(dir_ + "/" + name, image);
+    written_.push_back(name);
+  }
+  void Table(const std::string& name, const std::vector<std::string>& columns, const Eigen::MatrixXd& rows) {
+    core::WriteCsvTable(dir_ + "/" + name, columns, rows);
+    written_.push_back(name);
+  }
+  std::vector<std::string>& written() { return written_; }
+
+ private:
+  std::string dir_;
+  std::vector<std::string> written_;
+};
+
+// a file name from a method or trace name ("GMM+DTW/GMR" -> "GMM_DTW_GMR")
+std::string FileSafe(std::string name) {
+  for (char& ch : name)
+    if (ch == ' ' || ch == '/' || ch == '+') ch = '_';
+  return name;
+}
+
+void WriteLearning(const core::SpinSession& s, FolderWriter& w) {
+  if (!s.selection.empty()) {
+    Eigen::MatrixXd rows(s.selection.size(), 6);
+    for (size_t i = 0; i < s.selection.size(); ++i) {
+      const core::CriterionRow& r = s.selection[i];
+      rows.row(i) << r.K, r.loglik, r.aic, r.bic, r.caic, r.bic_lambda;
+    }
+    w.Table("selection.csv", {"K", "loglik", "aic", "bic", "caic", "bic_lambda"}, rows);
+  }
+  if (!s.demos.demos.empty()) w.Text("demos.csv", core::FormatDemoSetCsv(s.demos));
+  core::CsvWriteOptions single;
+  single.demo_column = false;
+  for (const core::LearnedProfile& p : s.profiles)
+    w.Text("profile_" + FileSafe(p.method) + ".csv", core::FormatDemoSetCsv(core::ProfileTable(p.reference), single));
+  w.Png("fig_profiles.png", DemoFigure(s));
+  if (!s.selection.empty()) w.Png("fig_selection.png", SelectionFigure(s));
+}
+
+}  // namespace
+
+std::vector<std::string> WriteProfiles(const core::SpinSession& s, const std::string& dir) {
+  FolderWriter w(dir);
+  WriteLearning(s, w);
+  return w.written();
+}
+
 std::vector<std::string> WriteStudyReport(const core::SpinSession& s, const CameraCheck& camera, double seconds,
                                           const std::string& command, const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw core::InputError(dir, 0, 0, "cannot create the report folder: " + ec.message());
-  std::vector<std::string> written;
-  auto text = [&](const std::string& name, const std::string& body) {
-    WriteTextAtomic(dir + "/" + name, body);
-    written.push_back(name);
-  };
-  auto png = [&](const std::string& name, const Image& image) {
-    WritePngAtomic(dir + "/" + name, image);
-    written.push_back(name);
-  };
-
-  text("report.md", StudyMarkdown(s, camera, seconds, command));
-  text("results.json", SessionJson(s, camera, seconds) + "\n");
+  FolderWriter w(dir);
+  w.Text("report.md", StudyMarkdown(s, camera, seconds, command));
+  w.Text("results.json", SessionJson(s, camera, seconds) + "\n");
   {
     std::ostringstream csv;
     csv << "method,trial,total_deg\n";
     for (const core::SpinRow& r : s.spin_table)
       for (size_t i = 0; i < r.total_deg.size(); ++i) csv << r.method << ',' << i << ',' << Exact(r.total_deg[i]) << '\n';
-    text("table_4_1.csv", csv.str());
+    w.Text("table_4_1.csv", csv.str());
   }
-  for (auto [name, rows] : {std::pair{"table_5_1.csv", &s.catch_table}, std::pair{"table_5_2.csv", &s.gaiting_table}}) {
-    std::ostringstream csv;
-    csv << "target_deg,trial,final_deg,error_deg,time_s\n";
-    for (const core::TargetRow& r : *rows)
-      for (size_t i = 0; i < r.trials.size(); ++i)
-        csv << Exact(r.target_deg) << ',' << i << ',' << Exact(r.trials[i].final_deg) << ',' << Exact(r.trials[i].error_deg)
-            << ',' << Exact(r.trials[i].completion_s) << '\n';
-    text(name, csv.str());
-  }
-  {
-    std::ostringstream csv;
-    csv << "iteration,delay_s,final_deg,error_deg\n";
-    for (const core::IlcIteration& it : s.ilc)
-      csv << it.iteration << ',' << Exact(it.delay_s) << ',' << Exact(it.final_deg) << ',' << Exact(it.error_deg) << '\n';
-    text("ilc.csv", csv.str());
-  }
-  if (!s.selection.empty()) {
-    std::ostringstream csv;
-    csv << "K,loglik,aic,bic,caic,bic_lambda\n";
-    for (const core::SelectionRow& r : s.selection)
-      csv << r.K << ',' << Exact(r.loglik) << ',' << Exact(r.aic) << ',' << Exact(r.bic) << ',' << Exact(r.caic) << ','
-          << Exact(r.bic_lambda) << '\n';
-    text("selection.csv", csv.str());
+  for (auto [name, table] : {std::pair{"table_5_1.csv", &s.catch_table}, std::pair{"table_5_2.csv", &s.gaiting_table}}) {
+    size_t n = 0;
+    for (const core::TargetRow& r : *table) n += r.trials.size();
+    Eigen::MatrixXd rows(n, 5);
+    size_t k = 0;
+    for (const core::TargetRow& r : *table)
+      for (size_t i = 0; i < r.trials.size(); ++i, ++k)
+        rows.row(k) << r.target_deg, static_cast<double>(i), r.trials[i].final_deg, r.trials[i].error_deg,
+            r.trials[i].completion_s;
+    w.Table(name, {"target_deg", "trial", "final_deg", "error_deg", "time_s"}, rows);
   }
   {
-    std::ostringstream csv;
-    csv << "demo," << s.demos.input_name;
-    for (const std::string& c : s.demos.channels) csv << ',' << c;
-    csv << '\n';
-    for (size_t m = 0; m < s.demos.demos.size(); ++m) {
-      const core::Demonstration& d = s.demos.demos[m];
-      for (int i = 0; i < d.samples(); ++i) {
-        csv << m + 1 << ',' << Exact(d.input(i));
-        for (Eigen::Index c = 0; c < d.values.cols(); ++c) csv << ',' << Exact(d.values(i, c));
-        csv << '\n';
-      }
-    }
-    text("demos.csv", csv.str());
+    Eigen::MatrixXd rows(s.ilc.size(), 4);
+    for (size_t i = 0; i < s.ilc.size(); ++i)
+      rows.row(i) << s.ilc[i].iteration, s.ilc[i].delay_s, s.ilc[i].final_deg, s.ilc[i].error_deg;
+    w.Table("ilc.csv", {"iteration", "delay_s", "final_deg", "error_deg"}, rows);
   }
-  for (const core::LearnedProfile& p : s.profiles) {
-    std::string file = "profile_" + p.method + ".csv";
-    for (char& ch : file)
-      if (ch == '/' || ch == '+') ch = '_';
-    std::ostringstream csv;
-    csv << "t,q11,q12,q21,q22,fn1,ft1,fn2,ft2\n";
-    for (int i = 0; i < p.reference.samples(); ++i) {
-      csv << Exact(p.reference.t0_s + p.reference.dt_s * i);
-      for (int c = 0; c < 4; ++c) csv << ',' << Exact(p.reference.q_rad(i, c));
-      for (int c = 0; c < 4; ++c) csv << ',' << Exact(p.reference.f_N(i, c));
-      csv << '\n';
-    }
-    text(file, csv.str());
-  }
-  for (const auto& [name, tr] : s.example_traces) {
-    std::string file = "trace_" + name + ".csv";
-    for (char& ch : file)
-      if (ch == ' ' || ch == '/' || ch == '+') ch = '_';
-    // 200 Hz is plenty for the report; `spin run|catch|gaiting --trace` writes the full 1 kHz
-    text(file, TraceCsv(tr, 5));
-  }
-  png("fig_profiles.png", DemoFigure(s));
-  png("fig_spin.png", SpinFigure(s));
-  png("fig_catch.png", CatchFigure(s));
-  png("fig_ilc.png", IlcFigure(s));
-  if (!s.selection.empty()) png("fig_selection.png", SelectionFigure(s));
-  if (camera.available && !camera.filmstrip.empty()) png("fig_camera.png", camera.filmstrip);
-  return written;
+  WriteLearning(s, w);
+  // 200 Hz is plenty for the report; `spin run|catch|gaiting --trace` writes the full 1 kHz
+  for (const auto& [name, tr] : s.example_traces) w.Text("trace_" + FileSafe(name) + ".csv", TraceCsv(tr, 5));
+  w.Png("fig_spin.png", SpinFigure(s));
+  w.Png("fig_catch.png", CatchFigure(s));
+  w.Png("fig_ilc.png", IlcFigure(s));
+  if (camera.available && !camera.filmstrip.empty()) w.Png("fig_camera.png", camera.filmstrip);
+  return w.written();
 }
 
 }  // namespace hst::spin

@@ -42,6 +42,10 @@ std::string TraceCsv(const core::TrialTrace& trace, int every = 1);
 std::vector<std::string> WriteStudyReport(const core::SpinSession& session, const CameraCheck& camera,
                                           double seconds, const std::string& command, const std::string& dir);
 
+// the learning's files alone (spin fit --out): demos.csv, profile_*.csv, selection.csv and the
+// profile and criteria figures; returns the files written
+std::vector<std::string> WriteProfiles(const core::SpinSession& session, const std::string& dir);
+
 // the figures on their own (also used by the CLI subcommands)
 Image DemoFigure(const core::SpinSession& session);
 Image SpinFigure(const core::SpinSession& session);

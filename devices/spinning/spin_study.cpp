@@ -53,6 +53,18 @@ void RecordSessionDemos(SpinModel& model, const StudyOptions& o, core::SpinSessi
   Report(o, "demonstrations", 1, 1);
 }
 
+void LearnSessionProfiles(const StudyOptions& o, core::SpinSession* s) {
+  core::SpinLearnOptions learn = o.learn;
+  learn.seed = SeriesSeed(o.seed, 1);
+  learn.progress = [&](const std::string& stage, int done, int total) { Report(o, stage, done, total); };
+  core::SpinLearning l = core::LearnSpinProfiles(s->demos, learn);
+  s->profiles = std::move(l.profiles);
+  s->selection = std::move(l.selection);
+  s->chosen_k = l.chosen;
+  s->K = l.K;
+  s->k_reason = l.k_reason;
+}
+
 void RunSpinTable(SpinModel& model, const StudyOptions& o, core::SpinSession* s) {
   std::vector<std::pair<std::string, SpinMotion>> motions;
   motions.emplace_back("expert", ExpertMotionPlan(model, o.params));
@@ -141,6 +153,7 @@ void RunStudy(SpinModel& model, VisionBackend& vision, const StudyOptions& o, co
   s->vision_backend = vision.name();
   s->example_traces.clear();
   RecordSessionDemos(model, o, s);
+  LearnSessionProfiles(o, s);
   RunSpinTable(model, o, s);
   RunCatchTables(model, vision, o, s);
 }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/spin_profiles.h"
 #include "core/spin_session.h"
 #include "devices/spinning/spin_experiment.h"
 
@@ -20,6 +21,7 @@ struct StudyOptions {
   int demos = 4;                               // M
   int trials = 10;                             // per profile and per target (thesis: 10)
   std::vector<double> targets_deg{90, 120, 180};
+  core::SpinLearnOptions learn;                // learners and their component count
   // stage name, units done, units in the stage (called after each trial)
   std::function<void(const std::string&, int, int)> progress;
 };
@@ -34,6 +36,7 @@ void RunStudy(SpinModel& model, VisionBackend& vision, const StudyOptions& optio
 
 // the steps of RunStudy, for the CLI's single subcommands
 void RecordSessionDemos(SpinModel& model, const StudyOptions& options, core::SpinSession* session);
+void LearnSessionProfiles(const StudyOptions& options, core::SpinSession* session);
 void RunSpinTable(SpinModel& model, const StudyOptions& options, core::SpinSession* session);
 void RunCatchTables(SpinModel& model, VisionBackend& vision, const StudyOptions& options,
                     core::SpinSession* session);

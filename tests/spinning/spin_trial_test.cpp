@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/scripted_expert.h"
+#include "core/spin_profiles.h"
 #include "devices/spinning/spin_experiment.h"
 
 namespace hst::spin {
@@ -47,7 +48,7 @@ TEST(SpinTrial, DemonstrationsHaveTheThesisShapeAndVary) {
   const core::SpinParams params;
   const DemoRecording rec = RecordDemonstrations(model, params, 4, 3);
   ASSERT_EQ(rec.demos.demo_count(), 4);
-  EXPECT_EQ(rec.demos.channels, DemoChannels());
+  EXPECT_EQ(rec.demos.channels, core::SpinChannels());
   for (const core::Demonstration& d : rec.demos.demos) {
     EXPECT_EQ(d.samples(), 3000);
     EXPECT_NEAR(d.input(2999) - d.input(0), 2.999, 1e-9);
