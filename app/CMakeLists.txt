@@ -10,7 +10,8 @@
 set(hst_ui_host_sources
   ${CMAKE_CURRENT_SOURCE_DIR}/ui_host.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/image_io.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/ui_screens.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/ui_screens.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/spin_service.cpp)
 
 # the off-screen GL context alone (OSMesa), for every executable that renders without a window
 add_library(hst_osmesa STATIC osmesa_context.cpp)
@@ -20,7 +21,8 @@ hst_target_defaults(hst_osmesa)
 
 add_library(hst_headless STATIC ${hst_ui_host_sources} platform_osmesa.cpp)
 target_include_directories(hst_headless PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hst_headless PUBLIC hst_ui hst_osmesa)
+# hst_spin (MuJoCo, OpenCV) links no GL library, so both executables may carry the simulation
+target_link_libraries(hst_headless PUBLIC hst_ui hst_spin hst_osmesa)
 hst_target_defaults(hst_headless)
 
 file(GLOB hst_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
@@ -32,5 +34,5 @@ hst_target_defaults(skilltrainer-cli)
 
 add_executable(skilltrainer main.cpp platform_glfw.cpp ${hst_ui_host_sources})
 target_include_directories(skilltrainer PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(skilltrainer PRIVATE hst_ui glfw OpenGL::GL CLI11::CLI11)
+target_link_libraries(skilltrainer PRIVATE hst_ui hst_spin glfw OpenGL::GL CLI11::CLI11)
 hst_target_defaults(skilltrainer)

@@ -12,6 +12,7 @@
 #include <filesystem>
 
 #include "app/image_io.h"
+#include "app/spin_service.h"
 #include "ui/scene_renderer.h"
 #include "ui/ui_driver.h"
 
@@ -23,6 +24,7 @@ UiHost::~UiHost() {
   // GL objects go while the context is still current, ImGui after its backends
   driver_.reset();
   app_.reset();
+  spin_service_.reset();
   scene_renderer_.reset();
   if (gl2_backend_) ImGui_ImplOpenGL2_Shutdown();
   if (context_) {
@@ -51,6 +53,8 @@ bool UiHost::Open(const HostOptions& options, std::string* error) {
     app_->host_state().status = {"3-D views disabled: " + scene_error, ui::Severity::kWarning, 0.0};
   }
   app_->set_scene_renderer(scene_renderer_.get());
+  spin_service_ = std::make_unique<SimulatedSpinService>();
+  app_->set_spin_service(spin_service_.get());
   if (fonts_.fallback) app_->host_state().status = {fonts_.notice, ui::Severity::kWarning, 0.0};
   return true;
 }

@@ -23,6 +23,7 @@ struct ImGuiContext;
 namespace hst::ui {
 class Driver;
 class SceneRenderer;
+class SpinService;
 }  // namespace hst::ui
 
 namespace hst::app {
@@ -76,6 +77,7 @@ class UiHost {
   bool gl2_backend_ = false;
   ui::FontReport fonts_;
   std::unique_ptr<ui::SceneRenderer> scene_renderer_;
+  std::unique_ptr<ui::SpinService> spin_service_;  // the hand-spinning simulation (app/spin_service.h)
   std::unique_ptr<ui::App> app_;
   std::unique_ptr<ui::Driver> driver_;
   ui::FrameInput held_;      // the driver's latest input minus one-shot parts (wheel, text)

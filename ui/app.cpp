@@ -53,6 +53,7 @@ Intents App::DrawUi(const Snapshot& s) {
                     ImGuiWindowFlags_AlwaysUseWindowPadding | ImGuiWindowFlags_NoScrollWithMouse);
   switch (s.app.screen) {
     case Screen::kGallery: intents.Merge(DrawGallery(s, &ui_.gallery, renderer_)); break;
+    case Screen::kHandSpin: intents.Merge(DrawSpinPanel(s, &ui_.spin)); break;
     default: intents.Merge(DrawPendingScreen(s, s.app.screen)); break;
   }
   ImGui::EndChild();
@@ -79,6 +80,7 @@ void App::Frame(double dt_s) {
   InstallRegistry(registry_);
   if (registry_) registry_->BeginFrame();
   if (renderer_) renderer_->BeginFrame();
+  if (spin_service_) spin_service_->Update(&state_.spin);
 
   ImGui::NewFrame();
   Intents intents;
@@ -98,6 +100,7 @@ void App::Frame(double dt_s) {
   if (registry_) registry_->EndFrame();
   if (renderer_) renderer_->EndFrame();
   ApplyIntents(intents, &state_);
+  if (intents.spin.run) StartSpinJob(*intents.spin.run, spin_service_, &state_);
   state_.time_s += io.DeltaTime;
   ++state_.frame;
   last_intents_ = std::move(intents);

@@ -20,6 +20,8 @@ class App {
   void set_scene_renderer(SceneRenderer* renderer) { renderer_ = renderer; }
   void set_registry(WidgetRegistry* registry) { registry_ = registry; }
   WidgetRegistry* registry() const { return registry_; }
+  // the hand-spinning simulation (app/spin_service.h); without one its jobs are refused
+  void set_spin_service(SpinService* service) { spin_service_ = service; }
 
   // one UI frame of dt_s seconds: ImGui::NewFrame, every panel drawn from one Snapshot,
   // ImGui::Render, then the collected intents are applied. io.DisplaySize and the frame's input
@@ -40,6 +42,7 @@ class App {
   Intents last_intents_;
   SceneRenderer* renderer_ = nullptr;
   WidgetRegistry* registry_ = nullptr;
+  SpinService* spin_service_ = nullptr;
 };
 
 }  // namespace hst::ui

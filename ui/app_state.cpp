@@ -43,6 +43,7 @@ void Intents::Merge(const Intents& other) {
   if (other.gallery.expected_loglik) gallery.expected_loglik = other.gallery.expected_loglik;
   if (other.gallery.show_band) gallery.show_band = other.gallery.show_band;
   if (other.gallery.force_N) gallery.force_N = other.gallery.force_N;
+  MergeSpinIntents(other.spin, &spin);
 }
 
 void ApplyIntents(const Intents& in, AppState* state) {
@@ -68,6 +69,7 @@ void ApplyIntents(const Intents& in, AppState* state) {
   if (in.gallery.expected_loglik) g.expected_loglik = *in.gallery.expected_loglik;
   if (in.gallery.show_band) g.show_band = *in.gallery.show_band;
   if (in.gallery.force_N) g.force_N = *in.gallery.force_N;
+  ApplySpinIntents(in.spin, &state->spin);
 }
 
 namespace {
@@ -82,7 +84,8 @@ std::string Number(double v) {
 
 std::vector<std::string> StateKeys() {
   return {"screen", "forces", "status", "frame", "quit", "gallery.tab", "gallery.chosen_k",
-          "gallery.expected_loglik", "gallery.show_band", "gallery.force_N"};
+          "gallery.expected_loglik", "gallery.show_band", "gallery.force_N", "spin.busy", "spin.method",
+          "spin.target_deg", "spin.profiles"};
 }
 
 std::optional<std::string> StateValue(const AppState& s, std::string_view key) {
@@ -96,6 +99,10 @@ std::optional<std::string> StateValue(const AppState& s, std::string_view key) {
   if (key == "gallery.expected_loglik") return Number(s.gallery.expected_loglik);
   if (key == "gallery.show_band") return s.gallery.show_band ? "true" : "false";
   if (key == "gallery.force_N") return Number(s.gallery.force_N);
+  if (key == "spin.busy") return s.spin.running ? "true" : "false";
+  if (key == "spin.method") return kSpinMethods[s.spin.settings.method];
+  if (key == "spin.target_deg") return Number(s.spin.settings.target_deg);
+  if (key == "spin.profiles") return std::to_string(s.spin.session ? s.spin.session->profiles.size() : 0);
   return std::nullopt;
 }
 

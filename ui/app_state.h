@@ -12,6 +12,8 @@
 #include <string_view>
 #include <vector>
 
+#include "ui/spin_state.h"
+
 namespace hst::ui {
 
 // the top-level screens, in sidebar order
@@ -54,6 +56,7 @@ struct AppState {
   float frame_ms = 0.0f;                     // mean wall time per frame over the last second, set by the host (0 = not yet)
   bool quit_requested = false;               // the window app closes after this frame
   GalleryState gallery;
+  SpinState spin;                            // the hand-spinning screen (ui/spin_state.h)
 };
 
 struct Snapshot {
@@ -76,6 +79,7 @@ struct Intents {
   bool quit = false;
   std::optional<StatusMessage> status;       // post a message (posted_s is filled in on apply)
   GalleryIntents gallery;
+  SpinIntents spin;
 
   // take every request of other that is set (other wins where both are)
   void Merge(const Intents& other);

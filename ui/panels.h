@@ -7,6 +7,7 @@
 #include "ui/gallery_data.h"
 #include "ui/scene_description.h"
 #include "ui/scene_view.h"
+#include "ui/spin_panel.h"
 
 namespace hst::ui {
 
@@ -21,6 +22,7 @@ struct GalleryView {
 
 struct UiState {                             // what the panels keep between frames
   GalleryView gallery;
+  SpinView spin;                             // ui/spin_panel.h
 };
 // clang-format on
 
