@@ -58,6 +58,7 @@ Intents App::DrawUi(const Snapshot& s) {
     case Screen::kGallery: intents.Merge(DrawGallery(s, &ui_.gallery, renderer_)); break;
     case Screen::kTeacher: intents.Merge(DrawTeacherScreen(s, &ui_.teacher, renderer_)); break;
     case Screen::kDevice: intents.Merge(DrawDeviceScreen(s, &ui_.device)); break;
+    case Screen::kHandSpin: intents.Merge(DrawSpinPanel(s, &ui_.spin)); break;
     default: intents.Merge(DrawPendingScreen(s, s.app.screen)); break;
   }
   ImGui::EndChild();
@@ -86,6 +87,7 @@ void App::Frame(double dt_s) {
   if (renderer_) renderer_->BeginFrame();
   // what the servo loop, the recorder and the fit worker published since the last frame
   teacher_->BeforeFrame(io.DeltaTime, &state_);
+  if (spin_service_) spin_service_->Update(&state_.spin);
 
   ImGui::NewFrame();
   Intents intents;
@@ -106,6 +108,7 @@ void App::Frame(double dt_s) {
   if (renderer_) renderer_->EndFrame();
   ApplyIntents(intents, &state_);
   teacher_->Apply(intents, &state_);
+  if (intents.spin.run) StartSpinJob(*intents.spin.run, spin_service_, &state_);
   state_.time_s += io.DeltaTime;
   ++state_.frame;
   last_intents_ = std::move(intents);

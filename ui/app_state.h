@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ui/teacher_state.h"
+#include "ui/spin_state.h"
 
 namespace hst::ui {
 
@@ -62,6 +63,7 @@ struct AppState {
                                              // false: virtual time, one batch of ticks per frame (scripts)
   DeviceView device;                         // the connected haptic device (teacher_state.h)
   TeacherState teacher;                      // teacher mode: skill, demos, fit, reproduction
+  SpinState spin;                            // the hand-spinning screen (ui/spin_state.h)
 };
 
 struct Snapshot {
@@ -86,6 +88,7 @@ struct Intents {
   GalleryIntents gallery;
   DeviceIntents device;
   TeacherIntents teacher;
+  SpinIntents spin;
 
   // take every request of other that is set (other wins where both are)
   void Merge(const Intents& other);

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   hst::cli::RegisterGestureCommands(app);
   hst::cli::RegisterDemoCommand(app);
   hst::cli::RegisterFalconCommands(app);
+  hst::cli::RegisterDeviceCommands(app);
   hst::cli::RegisterSpinCommands(app);
   hst::cli::RegisterUiCommands(app);
 
