@@ -27,5 +27,9 @@ void RegisterFalconCommands(CLI::App& app);
 void RegisterSpinCommands(CLI::App& app);
 // screenshot, ui: the real UI off-screen (app/cli/ui_commands.cpp)
 void RegisterUiCommands(CLI::App& app);
+// train, history: trainee sessions and their scores (app/cli/trainee_commands.cpp)
+void RegisterTraineeCommands(CLI::App& app);
+// study paper: the AIM 2013 paper's experiment on the simulated Falcon (app/cli/study_commands.cpp)
+void RegisterStudyCommands(CLI::App& app);
 
 }  // namespace hst::cli

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   hst::cli::RegisterFalconCommands(app);
   hst::cli::RegisterSpinCommands(app);
   hst::cli::RegisterUiCommands(app);
+  hst::cli::RegisterTraineeCommands(app);
+  hst::cli::RegisterStudyCommands(app);
 
   try {
     app.parse(argc, argv);
