@@ -7,7 +7,6 @@
 #include "core/csv_io.h"
 #include "core/error.h"
 #include "core/model_io.h"
-#include "core/skill_training.h"
 #include "core/trainee_store.h"
 
 namespace hst::core {
@@ -41,13 +40,19 @@ LocatedSkill FromFolder(const fs::path& dir, const std::string& what) {
   csv.input_column = "t";
   csv.channels = {"x", "y", "z"};
   const DemoSet demos = ReadDemoSet(s.source, csv);
-  s.model = TrainSkillModel(demos).model;
+  s.model = TrainSkill(demos, PaperSkillTraining()).model;
   s.note = "fitted from the " + what + " skill's demos.csv (" + std::to_string(demos.demo_count()) +
            " demos, K = " + std::to_string(s.model.K()) + "; no model.json yet)";
   return s;
 }
 
 }  // namespace
+
+SkillTrainingOptions PaperSkillTraining() {
+  SkillTrainingOptions o;
+  o.preprocessing = {40, 4, TimeNormalisation::kStep};
+  return o;
+}
 
 std::vector<std::string> SkillNames(const std::string& root, const std::string& bundled_skills_dir) {
   std::vector<std::string> names;

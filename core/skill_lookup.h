@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/skill_model.h"
+#include "core/skill_training.h"
 
 namespace hst::core {
 
@@ -21,6 +22,10 @@ struct LocatedSkill {
   std::string note;                      // for the user: "fitted from demos.csv (no model.json yet)", ...
 };
 // clang-format on
+
+// the paper's settings for a skill fitted here: resampling to 40, smoothing over 4, time as the
+// step index, K estimated (auto)
+SkillTrainingOptions PaperSkillTraining();
 
 // skill names under <root>/skills and, after them, bundled ones not in the workspace (sorted)
 std::vector<std::string> SkillNames(const std::string& root, const std::string& bundled_skills_dir = "");

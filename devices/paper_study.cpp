@@ -12,7 +12,7 @@
 #include "core/pid.h"
 #include "core/preprocess.h"
 #include "core/scoring.h"
-#include "core/skill_training.h"
+#include "core/skill_lookup.h"
 #include "core/trainee_history.h"
 #include "core/trainee_store.h"
 #include "devices/device_factory.h"
@@ -110,7 +110,7 @@ core::DemoSet RecordDemos(const std::string& gesture, const PaperStudyOptions& o
 }
 
 void SelectionTables(const core::DemoSet& demos, const PaperStudyOptions& o, GestureStudy* g) {
-  const core::DemoSet pre = core::Preprocess(demos, core::SkillTrainingOptions{}.preprocessing);
+  const core::DemoSet pre = core::Preprocess(demos, core::PaperSkillTraining().preprocessing);
   const Eigen::MatrixXd data = pre.Stacked();
   const int n = static_cast<int>(data.rows()), dim = static_cast<int>(data.cols());
   std::vector<double> bics;
@@ -202,9 +202,9 @@ PaperStudy RunPaperStudy(const PaperStudyOptions& o) {
 
     say(label + ": direction-change estimate vs incremental k-means, " + std::to_string(o.runs) + " runs each");
     SelectionTables(demos, o, &g);
-    core::SkillTrainingOptions training;
+    core::SkillTrainingOptions training = core::PaperSkillTraining();
     training.components = g.runs.front().K;  // the paper models with its own estimate
-    g.model = core::TrainSkillModel(demos, training).model;
+    g.model = core::TrainSkill(demos, training).model;
 
     const int reps = 200;
     const auto t0 = Clock::now();

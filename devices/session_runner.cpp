@@ -224,7 +224,10 @@ TrialRun SessionRunner::RunPlayback(int attempt, const TrialProgressFn& progress
     snaps.clear();
     Advance(kPollPeriod_s, &snaps);
     if (faulted()) return run;
-    if (!report(TrialStage::kCountdown, left)) return run.error = "cancelled", run;
+    if (!report(TrialStage::kCountdown, left)) {
+      run.error = "cancelled";
+      return run;
+    }
   }
   OperatorCommand perform;
   perform.type = OperatorCommandType::kPerform;
@@ -259,7 +262,10 @@ TrialRun SessionRunner::RunPlayback(int attempt, const TrialProgressFn& progress
       return run;
     }
     if (down && now - began_s > max_s) ended = true;  // an attempt that never ends is cut
-    if (!report(down ? TrialStage::kAttempt : TrialStage::kWaitingForAttempt, 0.0)) return run.error = "cancelled", run;
+    if (!report(down ? TrialStage::kAttempt : TrialStage::kWaitingForAttempt, 0.0)) {
+      run.error = "cancelled";
+      return run;
+    }
   }
   decimator.Close(&samples);
   snaps.clear();

@@ -9,7 +9,7 @@
 #include "core/csv_io.h"
 #include "core/error.h"
 #include "core/skill_lookup.h"
-#include "core/skill_training.h"
+#include "core/skill_lookup.h"
 #include "core/trainee_history.h"
 #include "core/trainee_store.h"
 
@@ -33,7 +33,7 @@ class TraineeStoreTest : public ::testing::Test {
       csv.input_column = "t";
       csv.channels = {"x", "y", "z"};
       const DemoSet demos = ReadDemoSet(std::string(HST_ASSETS_DIR) + "/skills/pull-left-right-forward/demos.csv", csv);
-      return TrainSkillModel(demos).model;
+      return TrainSkill(demos, PaperSkillTraining()).model;
     }();
     return model;
   }

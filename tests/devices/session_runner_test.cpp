@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "core/csv_io.h"
-#include "core/skill_training.h"
+#include "core/skill_lookup.h"
 #include "core/trainee_store.h"
 #include "devices/device_factory.h"
 #include "devices/session_runner.h"
@@ -20,8 +20,8 @@ const core::SkillModel& Skill() {
     core::CsvReadOptions csv;
     csv.input_column = "t";
     csv.channels = {"x", "y", "z"};
-    return core::TrainSkillModel(
-               core::ReadDemoSet(std::string(HST_ASSETS_DIR) + "/skills/pull-left-right-forward/demos.csv", csv))
+    return core::TrainSkill(core::ReadDemoSet(std::string(HST_ASSETS_DIR) + "/skills/pull-left-right-forward/demos.csv", csv),
+                            core::PaperSkillTraining())
         .model;
   }();
   return model;
