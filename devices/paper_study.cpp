@@ -7,7 +7,6 @@
 
 #include "core/em.h"
 #include "core/error.h"
-#include "core/gesture.h"
 #include "core/model_selection.h"
 #include "core/pid.h"
 #include "core/preprocess.h"
@@ -16,8 +15,6 @@
 #include "core/trainee_history.h"
 #include "core/trainee_store.h"
 #include "devices/device_factory.h"
-#include "devices/expert_hand.h"
-#include "devices/simulated_falcon.h"
 #include "devices/novice_hand.h"
 #include "devices/servo_loop.h"
 #include "devices/session_runner.h"
@@ -34,10 +31,11 @@ double Mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
-std::unique_ptr<HapticDevice> OpenDevice(const std::string& spec, const PaperStudyOptions& o) {
+std::unique_ptr<HapticDevice> OpenDevice(const std::string& spec, const PaperStudyOptions& o, int performances = 10) {
   DeviceFactoryOptions f;
   f.assets_dir = o.assets_dir;
   f.seed = o.seed;
+  f.performances = performances;
   std::unique_ptr<HapticDevice> device = MakeDevice(spec, f);
   std::string error;
   if (!device->Open(&error)) throw std::runtime_error("cannot open " + spec + ": " + error);
@@ -78,23 +76,8 @@ core::Demonstration RecordPerformance(ServoLoop& loop, int index) {
   return d;
 }
 
-// the scripted expert holding the simulated Falcon, with the gesture's performances drawn from
-// the study's seed (core/gesture.h: minimum-jerk strokes, variability, tremor) at 1 kHz
-std::unique_ptr<HapticDevice> ExpertFalcon(const std::string& gesture, const PaperStudyOptions& o) {
-  const core::Gesture g = core::LoadGesture(o.assets_dir + "/gestures/" + gesture + ".json");
-  std::vector<core::ReferenceTrajectory> performances;
-  for (int m = 0; m < o.demos; ++m) {
-    const core::Performance p = core::Perform(g, core::HumanVariability{}, core::DemoSeed(o.seed, m), 1000.0);
-    performances.push_back(core::ReferenceTrajectory::FromSamples(p.t_s, p.p_m));
-  }
-  auto device = std::make_unique<SimulatedFalcon>(SimulatedFalconOptions{}, std::make_unique<ExpertHand>(performances));
-  std::string error;
-  if (!device->Open(&error)) throw std::runtime_error("cannot open the simulated Falcon: " + error);
-  return device;
-}
-
 core::DemoSet RecordDemos(const std::string& gesture, const PaperStudyOptions& o, double* mean_duration_s) {
-  std::unique_ptr<HapticDevice> device = ExpertFalcon(gesture, o);
+  std::unique_ptr<HapticDevice> device = OpenDevice("sim:expert:" + gesture, o, o.demos);
   ServoLoop loop(*device);
   core::DemoSet set;
   set.input_name = "t";
