@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   hst::cli::RegisterDeviceCommands(app);
   hst::cli::RegisterSpinCommands(app);
   hst::cli::RegisterUiCommands(app);
+  hst::cli::RegisterTraineeCommands(app);
+  hst::cli::RegisterStudyCommands(app);
 
   try {
     app.parse(argc, argv);
