@@ -476,13 +476,25 @@ std::string FormatNumber(double value, int decimals) {
 
 namespace {
 
+// a column name as a header field that reads back as the same name: quoted ("" for a quote)
+// when it holds a comma or a quote, starts or ends with a blank, starts a comment or is empty,
+// which the reader would split, reject, trim or skip
+std::string HeaderField(const std::string& name) {
+  const bool plain = !name.empty() && !IsBlank(name.front()) && !IsBlank(name.back()) && name.front() != '#' &&
+                     name.find_first_of(",\"") == std::string::npos;
+  if (plain) return name;
+  std::string quoted = "\"";
+  for (const char c : name) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
 // the header line and then one demo's rows at a time, so large sets never sit in memory twice
 template <typename Sink>
 void EmitDemoSetCsv(const DemoSet& set, const CsvWriteOptions& options, Sink&& sink) {
   std::string out;
   if (options.demo_column) out += "demo,";
-  out += set.input_name;
-  for (const std::string& c : set.channels) out += "," + c;
+  out += HeaderField(set.input_name);
+  for (const std::string& c : set.channels) out += "," + HeaderField(c);
   out += "\n";
   for (int m = 0; m < set.demo_count(); ++m) {
     const Demonstration& d = set.demos[m];
@@ -539,7 +551,7 @@ void WriteCsvTable(const std::string& path, const std::vector<std::string>& name
                    int decimals) {
   HST_ASSERT(static_cast<Eigen::Index>(names.size()) == rows.cols() && "one name per column");
   std::string out;
-  for (std::size_t c = 0; c < names.size(); ++c) out += (c ? "," : "") + names[c];
+  for (std::size_t c = 0; c < names.size(); ++c) out += (c ? "," : "") + HeaderField(names[c]);
   out += '\n';
   for (Eigen::Index i = 0; i < rows.rows(); ++i) {
     for (Eigen::Index c = 0; c < rows.cols(); ++c) {
