@@ -48,11 +48,9 @@ Json JsonReader::Parse(std::string_view text) const {
       --depth;
     }
   }
-  try {
-    return Json::parse(text.begin(), text.end());
-  } catch (const Json::parse_error& e) {
-    // turn the byte offset into a line and column a person can find
-    const std::size_t byte = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
+  // turn a byte offset into a line and column a person can find
+  const auto fail_at = [&](std::size_t byte, const std::string& what) {
+    byte = std::min(byte, text.size());
     long line = 1, column = 1;
     for (std::size_t i = 0; i < byte; ++i) {
       if (text[i] == '\n') {
@@ -62,12 +60,31 @@ Json JsonReader::Parse(std::string_view text) const {
         ++column;
       }
     }
+    throw InputError(file, line, column, what);
+  };
+  try {
+    return Json::parse(text.begin(), text.end());
+  } catch (const Json::parse_error& e) {
     std::string what = e.what();
     // nlohmann prefixes "[json.exception.parse_error.101] parse error at line 1, column 2: "
     const std::size_t colon = what.find(": ");
     if (colon != std::string::npos) what = what.substr(colon + 2);
-    throw InputError(file, line, column, "not valid JSON: " + what);
+    fail_at(e.byte == 0 ? 0 : e.byte - 1, "not valid JSON: " + what);
+  } catch (const Json::out_of_range& e) {
+    // a number too large for a double ("number overflow parsing '1e999'"): no offset is given,
+    // so point at the first occurrence of the number itself
+    const std::string what = e.what();
+    const std::size_t open = what.find('\'');
+    const std::size_t close = what.rfind('\'');
+    std::size_t byte = 0;
+    if (open != std::string::npos && close > open) {
+      const std::size_t at = text.find(what.substr(open + 1, close - open - 1));
+      if (at != std::string_view::npos) byte = at;
+    }
+    fail_at(byte, "a number is too large" +
+                      (open != std::string::npos && close > open ? ": " + what.substr(open, close - open + 1) : std::string()));
   }
+  return {};  // not reached: fail_at throws
 }
 
 void JsonReader::Fail(const std::string& path, const std::string& what) const {
