@@ -87,7 +87,8 @@ struct PassParameters {
   // factor every covariance; the first component that cannot be used, or -1. While fitting
   // (reg >= 0), numerically singular counts as unusable too (a pivot^2 below 1e-13 of the
   // largest variance: its density would have no correct digits) unless reg put the pivots there
-  // on purpose; scoring a given model (reg < 0) accepts every positive pivot.
+  // on purpose, which it can only when reg itself is above that rounding level (a reg of 1e-6 on
+  // data of scale 1e6 is not); scoring a given model (reg < 0) accepts every positive pivot.
   int Set(const GaussianMixture& m, double reg) {
     const double log_2pi = std::log(2.0 * std::numbers::pi);
     for (int c = 0; c < k; ++c) {
@@ -104,8 +105,9 @@ struct PassParameters {
         log_det += 2.0 * std::log(pivot);
         min_pivot2 = std::min(min_pivot2, pivot * pivot);
       }
-      if (reg >= 0.0 && min_pivot2 < kSingularRatio * cov.diagonal().maxCoeff() && !(reg > 0.0 && min_pivot2 >= 0.5 * reg))
-        return c;
+      const double singular_below = kSingularRatio * cov.diagonal().maxCoeff();
+      const bool reg_holds_pivots = reg >= singular_below && min_pivot2 >= 0.5 * reg;
+      if (reg >= 0.0 && min_pivot2 < singular_below && !reg_holds_pivots) return c;
       log_const[c] = std::log(m.weights(c)) - 0.5 * (d * log_2pi + log_det);
       if (!std::isfinite(log_det) || std::isnan(log_const[c])) return c;
       for (int i = 0; i < d; ++i) {
