@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/em.h"
 #include "core/error.h"
 
 namespace hst::core {
@@ -20,6 +21,13 @@ ReferenceTrajectory ReferenceFromGmr(const GaussianMixture& model, double input_
   if (options.position_columns.size() != 3) {
     throw InputError("guidance reference: needs exactly three position columns (x, y, z), got " +
                      std::to_string(options.position_columns.size()));
+  }
+  // the whole model, not only the input blocks GMR factorises: a covariance that is not
+  // positive-definite gives a "tube" that is not a covariance, and guidance would divide by it
+  try {
+    CheckMixture(model, model.D());
+  } catch (const InputError& e) {
+    throw InputError(std::string("guidance reference: the model is unusable: ") + e.what());
   }
   GmrOptions gmr_options;
   gmr_options.inputs = {options.input_column};

@@ -1,5 +1,6 @@
 #include "core/reference_trajectory.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -30,10 +31,19 @@ ReferenceTrajectory ReferenceTrajectory::FromSamples(const Eigen::VectorXd& t_s,
   }
   for (std::size_t i = 0; i < covariances_m2.size(); ++i) {
     const Eigen::Matrix3d& c = covariances_m2[i];
-    if (!c.allFinite() || (c - c.transpose()).cwiseAbs().maxCoeff() > 1e-9 * (1.0 + c.cwiseAbs().maxCoeff()) ||
-        c.diagonal().minCoeff() < 0) {
+    const double size = c.cwiseAbs().maxCoeff();
+    if (!c.allFinite() || (c - c.transpose()).cwiseAbs().maxCoeff() > 1e-9 * (1.0 + size)) {
       throw InputError("reference trajectory: covariance " + std::to_string(i + 1) +
                        " is not a finite symmetric covariance");
+    }
+    // positive semi-definite up to rounding (a positive diagonal is not enough: guidance's
+    // assist-as-needed factorises tube + floor^2 I)
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+    eigen.compute(0.5 * (c + c.transpose()), Eigen::EigenvaluesOnly);
+    if (eigen.eigenvalues().minCoeff() < -1e-10 * size) {
+      throw InputError("reference trajectory: covariance " + std::to_string(i + 1) +
+                       " is not positive semi-definite (smallest eigenvalue " +
+                       std::to_string(eigen.eigenvalues().minCoeff()) + ")");
     }
   }
 

@@ -16,7 +16,8 @@ GaussianMixture LinearModel() {
   m.means = Eigen::MatrixXd(1, 4);
   m.means << 1.0, 0.01, -0.02, 0.005;
   Eigen::MatrixXd c(4, 4);
-  c << 0.25, 0.0025, -0.005, 0.0, 0.0025, 4e-5, -2e-5, 0.0, -0.005, -2e-5, 1.5e-4, 0.0, 0.0, 0.0, 0.0, 1e-6;
+  // positive-definite: the conditional x-y block is [[1.5e-5, 1e-5], [1e-5, 5e-5]]
+  c << 0.25, 0.0025, -0.005, 0.0, 0.0025, 4e-5, -4e-5, 0.0, -0.005, -4e-5, 1.5e-4, 0.0, 0.0, 0.0, 0.0, 1e-6;
   m.covariances = {c};
   return m;
 }
