@@ -19,6 +19,7 @@ const char* ServoFaultName(ServoFault fault) {
     case ServoFault::kDeviceNotResponding: return "device-not-responding";
     case ServoFault::kStaleSetpoint: return "stale-setpoint";
     case ServoFault::kVelocityLimit: return "velocity-limit";
+    case ServoFault::kReferenceOutsideWorkspace: return "reference-outside-workspace";
   }
   return "unknown";
 }
@@ -36,8 +37,27 @@ void SafetyFilter::SetUserCap(double cap_N) {
 
 double SafetyFilter::force_limit_N() const { return std::min(limits_.device_max_force_N, limits_.user_cap_N); }
 
+namespace {
+
+// after the ramp, the force's allowed rate of change doubles this often until it has caught up
+constexpr double kCatchUpDoubling_s = 0.02;
+
+// v scaled down to norm `limit` when longer, direction kept
+Eigen::Vector3d ClampNorm(const Eigen::Vector3d& v, double limit) {
+  const double norm = v.norm();
+  if (norm <= limit) return v;
+  if (!(limit > 0)) return Eigen::Vector3d::Zero();
+  Eigen::Vector3d f = v * (limit / norm);
+  // rounding can leave the scaled norm an ulp above the limit; never let it
+  while (f.norm() > limit) f *= 1.0 - 1e-15;
+  return f;
+}
+
+}  // namespace
+
 void SafetyFilter::Arm(double t_s) {
   status_.armed = true;
+  status_.ramping = true;
   ramp_start_s_ = t_s;
 }
 
@@ -85,25 +105,54 @@ Eigen::Vector3d SafetyFilter::Apply(const SafetyInput& input) {
 
   // no force before homing completes, and a fresh ramp once it has
   const bool homing = device.health == DeviceHealth::kHoming;
-  if (homing_ && !homing) ramp_start_s_ = input.t_s;
+  if (homing_ && !homing) {
+    ramp_start_s_ = input.t_s;
+    status_.ramping = true;
+  }
   homing_ = homing;
 
-  if (!status_.armed || faulted() || homing_) {
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  if (status_.armed && !faulted() && !homing_) {
+    f = Limit(input.f_D_N, input.t_s);
+  } else {
     status_.ramp_gain = 0.0;
     status_.limit_N = 0.0;
-    return Eigen::Vector3d::Zero();
   }
-  status_.ramp_gain = limits_.ramp_s > 0 ? std::clamp((input.t_s - ramp_start_s_) / limits_.ramp_s, 0.0, 1.0) : 1.0;
+  last_output_ = f;
+  last_t_s_ = input.t_s;
+  return f;
+}
+
+Eigen::Vector3d SafetyFilter::Limit(const Eigen::Vector3d& request, double t_s) {
+  status_.ramp_gain = limits_.ramp_s > 0 ? std::clamp((t_s - ramp_start_s_) / limits_.ramp_s, 0.0, 1.0) : 1.0;
   status_.limit_N = status_.ramp_gain * force_limit_N();
 
   // clamp by vector norm, keeping the direction
-  const double norm = input.f_D_N.norm();
-  if (norm <= status_.limit_N) return input.f_D_N;
-  status_.clamped = true;
-  if (!(status_.limit_N > 0)) return Eigen::Vector3d::Zero();
-  Eigen::Vector3d f = input.f_D_N * (status_.limit_N / norm);
-  // rounding can leave the scaled norm an ulp above the limit; never let it
-  while (f.norm() > status_.limit_N) f *= 1.0 - 1e-15;
+  status_.clamped = request.norm() > status_.limit_N;
+  Eigen::Vector3d f = ClampNorm(request, status_.limit_N);
+  if (!status_.ramping || !(limits_.ramp_s > 0)) {
+    status_.ramping = false;
+    return f;
+  }
+  // coming on: move from the last output toward the request by at most the ramp's slope (a
+  // request that appears mid-ramp must not jump). After the ramp the allowed rate doubles every
+  // kCatchUpDoubling_s, so a lag left at its end is released smoothly within ~0.1 s, never at once
+  const double dt_s = std::max(0.0, t_s - std::max(last_t_s_, ramp_start_s_));
+  const double after_ramp_s = std::max(0.0, t_s - ramp_start_s_ - limits_.ramp_s);
+  const double max_step_N =
+      force_limit_N() * dt_s / limits_.ramp_s * std::exp2(std::min(after_ramp_s / kCatchUpDoubling_s, 30.0));
+  if (after_ramp_s > 0 && max_step_N >= 2.0 * force_limit_N()) {
+    status_.ramping = false;  // any change is allowed now
+    return f;
+  }
+  const Eigen::Vector3d previous = ClampNorm(last_output_, status_.limit_N);
+  const Eigen::Vector3d change = f - previous;
+  const double change_N = change.norm();
+  if (change_N > max_step_N) {
+    f = ClampNorm(previous + change * (max_step_N / change_N), status_.limit_N);
+  } else if (status_.ramp_gain >= 1.0) {
+    status_.ramping = false;
+  }
   return f;
 }
 

@@ -5,12 +5,15 @@
 //   - the output's vector norm never exceeds min(device limit, user cap) (default cap 4 N),
 //     direction kept (HAPI's force_limit);
 //   - after every start and resume (Arm) the limit ramps linearly from 0 to full over ramp_s
-//     (default 0.5 s), so nothing jumps at the hand when forces come on;
+//     (default 0.5 s), and during the ramp the force itself changes by at most limit * dt / ramp_s
+//     per tick, so nothing jumps at the hand when forces come on, not even a request that appears
+//     in the middle of the ramp; a lag left at the ramp's end is released with a rate limit that
+//     doubles every 20 ms (caught up within about 0.1 s);
 //   - the tick that sees a fault outputs exactly zero, and the fault latches until ClearFault:
 //     a missed deadline (tick later than max_lateness_s, default 5 ms), an exception in a force
 //     effect, a non-finite force or device state, a device error or unplug, a device that stops
-//     answering, a stale streamed set-point (watchdog), a grip faster than the velocity limit, or
-//     an emergency force-off. The status names the fault (enum) and why (static string);
+//     answering, a stale streamed set-point (watchdog), a grip faster than the velocity limit, a
+//     guidance path leaving the workspace (tripped by the servo loop), or an emergency force-off. The status names the fault (enum) and why (static string);
 //   - no force while the device is homing, and a fresh ramp once it is ready.
 // Allocation-free and lock-free; used only on the servo thread.
 #pragma once
@@ -32,6 +35,7 @@ enum class ServoFault {
   kDeviceNotResponding,  // too many consecutive reads without a fresh sample
   kStaleSetpoint,        // a streamed set-point was not refreshed within setpoint_timeout_s
   kVelocityLimit,        // the grip moved faster than velocity_limit_m_per_s
+  kReferenceOutsideWorkspace,  // the guidance path leaves the device's workspace (servo loop)
 };
 const char* ServoFaultName(ServoFault fault);  // "none", "emergency-stop", ...
 
@@ -64,6 +68,8 @@ struct SafetyStatus {
   double ramp_gain = 0.0;                // 0..1: fraction of the limit currently allowed
   double limit_N = 0.0;                  // the norm limit this tick (ramp x min(device, cap))
   bool clamped = false;                  // the request was larger than the limit this tick
+  bool ramping = false;                  // forces are still coming on after a start or resume:
+                                         // the output's change per tick is limited
   int missed_reads = 0;                  // consecutive reads without a fresh sample
 };
 // clang-format on
@@ -100,8 +106,12 @@ class SafetyFilter {
   SafetyLimits limits_;
   SafetyStatus status_;
   double ramp_start_s_ = 0.0;            // when the current ramp began
-  bool ramp_pending_ = false;            // Arm or homing ended: stamp the ramp start at the next Apply
   bool homing_ = false;                  // the device was homing at the last Apply
+  Eigen::Vector3d last_output_ = Eigen::Vector3d::Zero();  // the force the last Apply let through, N
+  double last_t_s_ = 0.0;                // time of the last Apply, s
+
+  // the output of an armed, healthy tick: clamped to the limit, slew-limited while ramping
+  Eigen::Vector3d Limit(const Eigen::Vector3d& request, double t_s);
   // clang-format on
 };
 

@@ -34,6 +34,22 @@ timespec ToTimespec(std::int64_t ns) {
   return ts;
 }
 
+// how far a guidance set-point may lie outside the device's workspace box (spline overshoot
+// between samples at the edge); beyond it the path would press the hand into the end stops
+constexpr double kWorkspaceTolerance_m = 0.001;
+
+bool InsideWorkspace(const DeviceSpec& spec, const Eigen::Vector3d& p_D_m) {
+  return (p_D_m.array() >= spec.workspace_min_D_m.array() - kWorkspaceTolerance_m).all() &&
+         (p_D_m.array() <= spec.workspace_max_D_m.array() + kWorkspaceTolerance_m).all();
+}
+
+bool TrajectoryInsideWorkspace(const DeviceSpec& spec, const core::ReferenceTrajectory& trajectory) {
+  const Eigen::MatrixXd& p = trajectory.positions_m();
+  for (Eigen::Index i = 0; i < p.rows(); ++i)
+    if (!InsideWorkspace(spec, p.row(i).transpose())) return false;
+  return true;
+}
+
 SafetyLimits LimitsFor(const ServoConfig& config, const DeviceSpec& spec) {
   SafetyLimits limits = config.safety;
   limits.device_max_force_N = spec.max_force_N;
@@ -274,6 +290,11 @@ void ServoLoop::ApplyCommand(const ServoCommand& command, double t_s) {
                                                     spec_.max_damping_Ns_per_m);
       options.gains =
           core::ClampToStabilityLimits(options.gains, spec_.max_stiffness_N_per_m, spec_.max_damping_Ns_per_m);
+      // a path that leaves the workspace is refused before it pulls on anyone
+      if (trajectory_ != nullptr && !TrajectoryInsideWorkspace(spec_, *trajectory_)) {
+        safety_.Trip(ServoFault::kReferenceOutsideWorkspace, "the guidance path leaves the device's workspace");
+        break;
+      }
       guidance_.Start(options);
       break;
     }
@@ -315,6 +336,9 @@ void ServoLoop::Tick(double t_s, double lateness_s, bool overrun, std::int64_t d
   if (safety_.ForcesAllowed()) {
     try {
       f_request += guidance_.Update(t_s, dt_s, state_.p_D_m);
+      // the path's own set-point (not the approach from wherever the grip was) must stay inside
+      if (guidance_.status().phase == core::GuidancePhase::kFollow && !InsideWorkspace(spec_, guidance_.status().p_ref_m))
+        safety_.Trip(ServoFault::kReferenceOutsideWorkspace, "the guidance set-point left the device's workspace");
       if (setpoint_active_) f_request += setpoint_.Force(state_);
       if (walls_on_) f_request += walls_.Force(t_s, state_);
       if (damping_Ns_per_m_ > 0) f_request -= damping_Ns_per_m_ * state_.v_D_m_per_s;
