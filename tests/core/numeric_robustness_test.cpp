@@ -57,7 +57,9 @@ Eigen::MatrixXd MakeData(Shape shape, int n, int dim, double scale, std::mt19937
       for (int i = 0; i < n; ++i) x.row(i) = x.row(i - i % 4);
       break;
     case Shape::kCollinear: {  // every point on one line through the space
-      Eigen::RowVectorXd direction = Eigen::RowVectorXd::Random(dim);
+      std::uniform_real_distribution<double> u(-1.0, 1.0);  // own draws: no dependence on test order
+      Eigen::RowVectorXd direction(dim);
+      for (int d = 0; d < dim; ++d) direction(d) = u(rng);
       for (int i = 0; i < n; ++i) x.row(i) = x(i, 0) * direction;
       break;
     }
@@ -85,10 +87,11 @@ Eigen::MatrixXd MakeData(Shape shape, int n, int dim, double scale, std::mt19937
   return ::testing::AssertionSuccess();
 }
 
-// symmetric with no eigenvalue below rounding of its largest
-::testing::AssertionResult SymmetricPositiveSemiDefinite(const Eigen::MatrixXd& s) {
+// symmetric with no eigenvalue below rounding; `scale` is the size of the terms it was computed
+// from (a conditional covariance near zero carries their rounding, not its own)
+::testing::AssertionResult SymmetricPositiveSemiDefinite(const Eigen::MatrixXd& s, double scale) {
   if (!s.allFinite()) return ::testing::AssertionFailure() << "not finite:\n" << s;
-  const double size = s.cwiseAbs().maxCoeff();
+  const double size = std::max(s.cwiseAbs().maxCoeff(), scale);
   if ((s - s.transpose()).cwiseAbs().maxCoeff() > 1e-12 * size + 1e-300)
     return ::testing::AssertionFailure() << "not symmetric:\n" << s;
   const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(s).eigenvalues().minCoeff();
@@ -240,7 +243,9 @@ TEST(NumericRobustness, GmrCovariancesStayPositiveSemiDefiniteEverywhere) {
       const GmrResult result = gmr.Reproduce(t * c.scale);
       ASSERT_TRUE(result.means.allFinite());
       for (int q = 0; q < t.size(); ++q) {
-        ASSERT_TRUE(SymmetricPositiveSemiDefinite(result.covariances[q])) << "query " << t(q);
+        double scale = 0.0;
+        for (const Eigen::MatrixXd& c : gmm.covariances) scale = std::max(scale, c.cwiseAbs().maxCoeff());
+        ASSERT_TRUE(SymmetricPositiveSemiDefinite(result.covariances[q], scale)) << "query " << t(q);
         ASSERT_NEAR(result.weights.row(q).sum(), 1.0, 1e-9);
       }
     }
