@@ -1,10 +1,10 @@
 // Finding the skill a trainee session is scored against.
 //
-// A skill lives in <root>/skills/<name>/ as teacher mode writes it: model.json (the fitted
-// model) and demos.csv (the demonstrations). A skill with demos but no model yet is fitted on the
-// spot with the paper's settings (core/skill_training.h), in memory only: the teacher's folder is
-// never changed from here. When the workspace has no such skill, a bundled example skill of that
-// name (assets/skills/<name>/demos.csv) is used, and the note says so.
+// A skill lives in <root>/skills/<name>/ as teacher mode writes it (core/workspace.h): model.json
+// (the fitted model) and demos/ (one CSV per demonstration). A skill with demos but no model yet
+// is fitted on the spot with the paper's settings (core/skill_training.h), in memory only: the
+// teacher's folder is never changed from here. When the workspace has no such skill, a bundled
+// example skill of that name (assets/skills/<name>/demos.csv) is used, and the note says so.
 #pragma once
 
 #include <string>

@@ -77,7 +77,7 @@ SessionPlan PlanFromJson(const JsonReader& r, const Json& v) {
   SessionPlan p;
   p.skill = r.String(r.Member(v, "skill", "plan"), "plan.skill");
   try {
-    ValidateStoreName(p.skill, "skill");
+    ValidateName(p.skill, "skill");
   } catch (const InputError& e) {
     r.Fail("plan.skill", e.what());
   }
@@ -128,29 +128,16 @@ std::string TrialStem(int index) {
 
 }  // namespace
 
-void ValidateStoreName(const std::string& name, const std::string& what) {
-  if (name.empty()) throw InputError("the " + what + " name is empty");
-  if (name.size() > 64) throw InputError(what + " name '" + name.substr(0, 64) + "...' is longer than 64 characters");
-  if (name[0] == '.' || name[0] == '-')
-    throw InputError(what + " name '" + name + "' may not start with '" + name[0] + "'");
-  for (const char c : name) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
-                    c == '_' || c == '.';
-    if (!ok)
-      throw InputError(what + " name '" + name +
-                       "' may hold only letters, digits, '-', '_' and '.' (it becomes a folder name)");
-  }
-}
 
 TraineeStore::TraineeStore(std::string root) : root_(std::move(root)) {}
 
 std::string TraineeStore::TraineeDir(const std::string& name) const {
-  ValidateStoreName(name, "trainee");
+  ValidateName(name, "trainee");
   return Join(Join(root_, "trainees"), name);
 }
 
 std::string TraineeStore::SessionDir(const std::string& trainee, const std::string& id) const {
-  ValidateStoreName(id, "session");
+  ValidateName(id, "session");
   return Join(Join(TraineeDir(trainee), "sessions"), id);
 }
 
@@ -162,7 +149,7 @@ std::vector<std::string> TraineeStore::TraineeNames(std::vector<std::string>* pr
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
     const std::string name = entry.path().filename().string();
     try {
-      ValidateStoreName(name, "trainee");
+      ValidateName(name, "trainee");
       LoadTrainee(name);
       names.push_back(name);
     } catch (const InputError& e) {
@@ -227,7 +214,7 @@ SessionRecord TraineeStore::ReadSessionFile(const std::string& trainee, const st
 }
 
 SessionRecord TraineeStore::CreateSession(const std::string& trainee, const SessionPlan& plan, const SkillModel& model) {
-  ValidateStoreName(plan.skill, "skill");
+  ValidateName(plan.skill, "skill");
   if (plan.trials < 1) throw InputError("a session needs at least one trial (trials = " + std::to_string(plan.trials) + ")");
   EnsureTrainee(trainee);
   // the next free number: one more than the highest taken, so a deleted session never recurs
@@ -340,7 +327,7 @@ TrialRecord TraineeStore::AppendTrial(const std::string& trainee, const std::str
 
 Demonstration TraineeStore::LoadTrialTrajectory(const std::string& trainee, const std::string& id,
                                                 const TrialRecord& trial) const {
-  ValidateStoreName(trial.samples_file, "trial file");
+  ValidateName(trial.samples_file, "trial file");
   CsvReadOptions options;
   options.input_column = "t";
   options.channels = {"x", "y", "z"};
@@ -406,7 +393,7 @@ TrialRecord ParseTrialRecord(const std::string& json_text, const std::string& so
   t.samples = static_cast<int>(r.Integer(r.Member(doc, "samples", ""), "samples", 0, 1 << 30));
   t.samples_file = r.String(r.Member(doc, "samples_file", ""), "samples_file");
   try {
-    ValidateStoreName(t.samples_file, "trial file");
+    ValidateName(t.samples_file, "trial file");
   } catch (const InputError& e) {
     r.Fail("samples_file", e.what());
   }

@@ -21,13 +21,9 @@
 #include "core/demo_set.h"
 #include "core/skill_model.h"
 #include "core/trainee_session.h"
+#include "core/workspace.h"  // ValidateName: trainee, skill and session names are folder names
 
 namespace hst::core {
-
-// a trainee or skill name that is safe as one folder name: 1-64 characters of letters, digits,
-// '-', '_' and '.', not starting with '.' or '-'; throws InputError saying what is wrong
-// (`what` is "trainee" or "skill", for the message)
-void ValidateStoreName(const std::string& name, const std::string& what);
 
 // one session in a listing
 // clang-format off

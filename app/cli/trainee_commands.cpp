@@ -89,7 +89,7 @@ void RunTrain(const TrainArgs& a) {
   plan.schedule.kind = core::ParseScheduleKind(a.schedule);
   plan.schedule.gain = a.gain;
   plan.schedule.fading = {a.gain, a.fade_to, a.trials};
-  core::ValidateStoreName(a.trainee, "trainee");
+  core::ValidateName(a.trainee, "trainee");
 
   core::TraineeStore store(a.workspace);
   store.EnsureTrainee(a.trainee);

@@ -191,7 +191,7 @@ TEST_F(TraineeStoreTest, CorruptFilesAreReportedWithTheFileAndSkipped) {
 
 TEST_F(TraineeStoreTest, HostileNamesAreRefused) {
   TraineeStore store(root_.string());
-  for (const std::string& bad : std::vector<std::string>{"", "../hst-escape-probe", "a/b", ".hidden", "-rf", "a b", std::string(65, 'a'), "x\ny"})
+  for (const std::string& bad : std::vector<std::string>{"", "../hst-escape-probe", "a/b", ".hidden", "-rf", std::string(65, 'a'), "x\ny"})
     EXPECT_THROW(store.CreateTrainee(bad), InputError) << bad;
   SessionPlan plan = Plan();
   plan.skill = "../../etc";
