@@ -10,6 +10,7 @@
 #include "ui/scene_renderer.h"
 #include "ui/shortcuts.h"
 #include "ui/teacher_controller.h"
+#include "ui/trainee_controller.h"
 #include "ui/test_hooks.h"
 #include "ui/widget_plot.h"
 
@@ -23,9 +24,15 @@ constexpr ImGuiWindowFlags kFixedWindow = ImGuiWindowFlags_NoDecoration | ImGuiW
 
 }  // namespace
 
-App::App(AppState initial) : state_(std::move(initial)), teacher_(std::make_unique<TeacherController>()) {}
+App::App(AppState initial)
+    : state_(std::move(initial)),
+      teacher_(std::make_unique<TeacherController>()),
+      trainee_(std::make_unique<TraineeController>(teacher_->device())) {}
 
-App::~App() = default;
+App::~App() {
+  // the session worker first: it holds the device the teacher controller owns
+  trainee_.reset();
+}
 
 Intents App::DrawUi(const Snapshot& s) {
   Intents intents = ReadShortcuts();
@@ -57,6 +64,7 @@ Intents App::DrawUi(const Snapshot& s) {
   switch (s.app.screen) {
     case Screen::kGallery: intents.Merge(DrawGallery(s, &ui_.gallery, renderer_)); break;
     case Screen::kTeacher: intents.Merge(DrawTeacherScreen(s, &ui_.teacher, renderer_)); break;
+    case Screen::kTrainee: intents.Merge(DrawTraineeScreen(s, &ui_.trainee, renderer_)); break;
     case Screen::kDevice: intents.Merge(DrawDeviceScreen(s, &ui_.device)); break;
     case Screen::kHandSpin: intents.Merge(DrawSpinPanel(s, &ui_.spin)); break;
     default: intents.Merge(DrawPendingScreen(s, s.app.screen)); break;
@@ -87,6 +95,7 @@ void App::Frame(double dt_s) {
   if (renderer_) renderer_->BeginFrame();
   // what the servo loop, the recorder and the fit worker published since the last frame
   teacher_->BeforeFrame(io.DeltaTime, &state_);
+  trainee_->BeforeFrame(io.DeltaTime, &state_);
   if (spin_service_) spin_service_->Update(&state_.spin);
 
   ImGui::NewFrame();
@@ -107,6 +116,7 @@ void App::Frame(double dt_s) {
   if (registry_) registry_->EndFrame();
   if (renderer_) renderer_->EndFrame();
   ApplyIntents(intents, &state_);
+  trainee_->Apply(intents, &state_);
   teacher_->Apply(intents, &state_);
   if (intents.spin.run) StartSpinJob(*intents.spin.run, spin_service_, &state_);
   state_.time_s += io.DeltaTime;

@@ -12,6 +12,7 @@ namespace hst::ui {
 
 class SceneRenderer;
 class TeacherController;
+class TraineeController;
 class WidgetRegistry;
 
 class App {
@@ -41,6 +42,8 @@ class App {
   const UiState& ui() const { return ui_; }
   // teacher mode's side effects: workspace, device session, fit worker (ui/teacher_controller.h)
   TeacherController& teacher() { return *teacher_; }
+  // trainee mode's side effects: trainee store, session worker on the teacher's device session
+  TraineeController& trainee() { return *trainee_; }
 
  private:
   Intents DrawUi(const Snapshot& snapshot);
@@ -51,6 +54,7 @@ class App {
   SceneRenderer* renderer_ = nullptr;
   WidgetRegistry* registry_ = nullptr;
   std::unique_ptr<TeacherController> teacher_;
+  std::unique_ptr<TraineeController> trainee_;  // after teacher_: it borrows teacher_'s device
   SpinService* spin_service_ = nullptr;
 };
 

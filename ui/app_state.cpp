@@ -45,6 +45,7 @@ void Intents::Merge(const Intents& other) {
   if (other.gallery.force_N) gallery.force_N = other.gallery.force_N;
   MergeInto(&device, other.device);
   MergeInto(&teacher, other.teacher);
+  MergeInto(&trainee, other.trainee);
   MergeSpinIntents(other.spin, &spin);
 }
 
@@ -89,6 +90,7 @@ std::vector<std::string> StateKeys() {
                                    "gallery.expected_loglik", "gallery.show_band", "gallery.force_N", "spin.busy",
                                    "spin.method", "spin.target_deg", "spin.profiles"};
   for (std::string& k : TeacherStateKeys()) keys.push_back(std::move(k));
+  for (std::string& k : TraineeStateKeys()) keys.push_back(std::move(k));
   return keys;
 }
 
@@ -107,6 +109,7 @@ std::optional<std::string> StateValue(const AppState& s, std::string_view key) {
   if (key == "spin.method") return kSpinMethods[s.spin.settings.method];
   if (key == "spin.target_deg") return Number(s.spin.settings.target_deg);
   if (key == "spin.profiles") return std::to_string(s.spin.session ? s.spin.session->profiles.size() : 0);
+  if (key.starts_with("trainee.")) return TraineeStateValue(s.trainee, key);
   return TeacherStateValue(s.teacher, s.device, key);
 }
 

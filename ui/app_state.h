@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ui/teacher_state.h"
+#include "ui/trainee_state.h"
 #include "ui/spin_state.h"
 
 namespace hst::ui {
@@ -63,6 +64,7 @@ struct AppState {
                                              // false: virtual time, one batch of ticks per frame (scripts)
   DeviceView device;                         // the connected haptic device (teacher_state.h)
   TeacherState teacher;                      // teacher mode: skill, demos, fit, reproduction
+  TraineeState trainee;                      // trainee mode: profiles, skill, sessions, history
   SpinState spin;                            // the hand-spinning screen (ui/spin_state.h)
 };
 
@@ -88,6 +90,7 @@ struct Intents {
   GalleryIntents gallery;
   DeviceIntents device;
   TeacherIntents teacher;
+  TraineeIntents trainee;
   SpinIntents spin;
 
   // take every request of other that is set (other wins where both are)

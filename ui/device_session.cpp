@@ -22,40 +22,65 @@ bool DeviceSession::Connect(const std::string& spec, const DeviceSessionOptions&
     return false;
   }
   if (!device->Open(error)) return false;
+  device_ = std::move(device);
+  options_ = options;
+  realtime_ = options.realtime;
+  dev::RecorderOptions recorder_options;
+  recorder_options.writer_thread = options.realtime;
+  recorder_ = std::make_unique<dev::Recorder>(recorder_options);
+  if (!StartLoop(error)) {
+    recorder_->StopWriterThread();
+    recorder_.reset();
+    device_->Close();
+    device_.reset();
+    return false;
+  }
+  spec_ = device_->Spec();
+  spec_string_ = spec;
+  return true;
+}
 
+bool DeviceSession::StartLoop(std::string* error) {
   dev::ServoConfig config;
-  config.enabled_at_start = options.forces_enabled;
-  config.safety.user_cap_N = options.force_cap_N;
+  config.enabled_at_start = options_.forces_enabled;
+  config.safety.user_cap_N = options_.force_cap_N;
   // virtual time: the UI may not drain every tick before the next frame, so keep a frame's worth
   // and more; real time: 2 s of history as usual
   config.snapshot_capacity = 4096;
-  dev::RecorderOptions recorder_options;
-  recorder_options.writer_thread = options.realtime;
-  auto recorder = std::make_unique<dev::Recorder>(recorder_options);
-  auto loop = std::make_unique<dev::ServoLoop>(*device, config);
-  loop->AttachRecorder(recorder.get());
+  auto loop = std::make_unique<dev::ServoLoop>(*device_, config);
+  loop->AttachRecorder(recorder_.get());
   warning_.clear();
-  if (options.realtime && !loop->Start(error, &warning_)) {
-    loop.reset();
-    device->Close();
-    return false;
-  }
-  spec_ = device->Spec();
-  device_ = std::move(device);
-  recorder_ = std::move(recorder);
+  if (options_.realtime && !loop->Start(error, &warning_)) return false;
   loop_ = std::move(loop);
-  spec_string_ = spec;
-  realtime_ = options.realtime;
   owed_s_ = 0.0;
   latest_ = {};
   snapshots_.clear();
   return true;
 }
 
-void DeviceSession::Disconnect() {
-  if (!loop_) return;
-  // the loop writes zero force on the way out; then the recorder publishes what it has
+dev::HapticDevice* DeviceSession::Lend() {
+  if (!loop_ || latest_.recording) return nullptr;
   loop_->Stop();
+  loop_.reset();
+  // a loop in virtual time has no thread whose exit writes zero force: write it here
+  device_->WriteForce(Eigen::Vector3d::Zero());
+  snapshots_.clear();
+  return device_.get();
+}
+
+bool DeviceSession::Reclaim(bool forces_enabled, double force_cap_N, std::string* error) {
+  if (!lent()) return connected();
+  options_.forces_enabled = forces_enabled;
+  options_.force_cap_N = force_cap_N;
+  if (StartLoop(error)) return true;
+  Disconnect();
+  return false;
+}
+
+void DeviceSession::Disconnect() {
+  if (!device_) return;
+  // the loop writes zero force on the way out; then the recorder publishes what it has
+  if (loop_) loop_->Stop();
   loop_.reset();
   if (recorder_) {
     recorder_->Stop();

@@ -44,7 +44,16 @@ class DeviceSession {
   bool Connect(const std::string& spec, const DeviceSessionOptions& options, std::string* error);
   // stop the loop (zero force), finish any recording, close the device; safe to call twice
   void Disconnect();
-  bool connected() const { return loop_ != nullptr; }
+  bool connected() const { return device_ != nullptr; }
+
+  // hand the open device to another loop owner (a trainee session's runner on its worker thread):
+  // this loop stops with zero force and the device stays open; until Reclaim, Advance collects
+  // nothing and Send refuses. nullptr when not connected, already lent, or a recording is open.
+  dev::HapticDevice* Lend();
+  // take the lent device back and start a fresh loop (forces on or off, the user's cap); false
+  // with *error when the loop does not start (the device is closed then)
+  bool Reclaim(bool forces_enabled, double force_cap_N, std::string* error);
+  bool lent() const { return device_ != nullptr && loop_ == nullptr; }
 
   // virtual time: run the ticks covering dt_s; both clocks: collect the loop's snapshots since the
   // last call (snapshots()) and the newest one (latest())
@@ -65,7 +74,11 @@ class DeviceSession {
   const std::string& warning() const { return warning_; }
 
  private:
+  // a fresh loop on device_ with the recorder attached, started when realtime_
+  bool StartLoop(std::string* error);
+
   std::unique_ptr<dev::HapticDevice> device_;
+  DeviceSessionOptions options_;
   std::unique_ptr<dev::Recorder> recorder_;
   std::unique_ptr<dev::ServoLoop> loop_;
   std::string spec_string_;

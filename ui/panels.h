@@ -8,6 +8,7 @@
 #include "ui/scene_description.h"
 #include "ui/scene_view.h"
 #include "ui/teacher_panels.h"
+#include "ui/trainee_panels.h"
 #include "ui/spin_panel.h"
 
 namespace hst::ui {
@@ -24,6 +25,7 @@ struct GalleryView {
 struct UiState {                             // what the panels keep between frames
   GalleryView gallery;
   TeacherView teacher;                       // teacher_panels.h
+  TraineeView trainee;                       // trainee_panels.h
   DeviceScreenView device;
   SpinView spin;                             // ui/spin_panel.h
 };
