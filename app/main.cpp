@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <unistd.h>
+
 #include "app/image_io.h"
 #include "app/ui_host.h"
 #include "app/ui_screens.h"
@@ -62,6 +64,7 @@ int main(int argc, char** argv) {
   options.initial.assets_dir = HST_ASSETS_DIR;
   options.initial.start_device = device;
   options.initial.teacher.skill.name = skill;
+  options.initial.trainee.skill.name = skill;
   options.scale = scale;
   // a batch run (frames, screenshot, script) does not wait for the display, and steps the servo
   // loop in virtual time so it repeats exactly; an interactive run gives the loop its own thread
@@ -83,11 +86,18 @@ int main(int argc, char** argv) {
     if (!batch) {
       // interactive: real input, real time
       auto last = std::chrono::steady_clock::now();
+      int cues = 0;
       while (host.Running()) {
         const auto now = std::chrono::steady_clock::now();
         const double dt = std::clamp(std::chrono::duration<double>(now - last).count(), 1e-4, 0.1);
         last = now;
         host.Frame(nullptr, dt);
+        // an eyes-closed trainee's start/stop cue by ear: the terminal's bell, where there is one
+        const hst::ui::SessionRunView& run = host.app().state().trainee.run;
+        if (run.cues != cues && run.plan.condition == hst::core::SessionCondition::kEyesClosed &&
+            ::isatty(STDERR_FILENO))
+          std::fputs("\a", stderr);
+        cues = run.cues;
       }
       return kExitOk;
     }

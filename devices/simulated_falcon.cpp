@@ -38,6 +38,7 @@ bool SimulatedFalcon::Open(std::string* /*error*/) {
   unplugged_ = false;
   stalled_ = false;
   sim_t_s_ = 0.0;
+  clock_offset_s_ = 0.0;
   p_D_m_ = options_.start_D_m;
   v_D_m_per_s_.setZero();
   f_motor_D_N_.setZero();
@@ -103,6 +104,11 @@ void SimulatedFalcon::Integrate(double dt_s, const HandCoupling& hand) {
 
 void SimulatedFalcon::BeginTick(double now_s) {
   if (!open_ || unplugged_) return;
+  // a device handed from one servo loop to another (a trainee session borrowing the app's
+  // device) sees the new loop's clock start again from zero: carry on from the physics' own time
+  // instead of freezing until the new clock catches up
+  if (now_s + clock_offset_s_ < sim_t_s_) clock_offset_s_ = sim_t_s_ - now_s;
+  now_s += clock_offset_s_;
   const SimulatedFaults& faults = options_.faults;
   if (faults.unplug_at_s >= 0 && now_s >= faults.unplug_at_s) {
     unplugged_ = true;

@@ -103,6 +103,7 @@ class SimulatedFalcon : public HapticDevice {
 
   // clang-format off
   double sim_t_s_ = 0.0;                 // physics time, s
+  double clock_offset_s_ = 0.0;          // added to the loop's clock (a second loop starts from 0)
   Eigen::Vector3d p_D_m_ = Eigen::Vector3d::Zero();       // true grip position
   Eigen::Vector3d v_D_m_per_s_ = Eigen::Vector3d::Zero(); // true grip velocity
   Eigen::Vector3d f_motor_D_N_ = Eigen::Vector3d::Zero(); // motor force being applied

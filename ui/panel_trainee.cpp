@@ -177,9 +177,21 @@ void PlanControls(const Snapshot& s, Intents* out) {
   ImGui::RadioButton("Eyes closed", &condition, 1);
   Expose("trainee.condition.eyes-closed");
   p.condition = condition == 0 ? core::SessionCondition::kEyesOpen : core::SessionCondition::kEyesClosed;
-  ImGui::SetNextItemWidth(font * 8.0f);
-  ImGui::SliderInt("trials", &p.trials, 1, 20);
+  // the labels stand apart, so a click on the item lands in the number
+  ImGui::AlignTextToFramePadding();
+  ImGui::TextUnformatted("trials");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(font * 3.0f);
+  ImGui::InputInt("##trials", &p.trials, 0, 0);
   Expose("trainee.trials");
+  p.trials = std::clamp(p.trials, 1, 50);
+  ImGui::SameLine(0, font);
+  ImGui::TextUnformatted("countdown s");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(font * 3.0f);
+  ImGui::InputInt("##countdown", &p.countdown_s, 0, 0);
+  Expose("trainee.countdown");
+  p.countdown_s = std::clamp(p.countdown_s, 1, 10);
   if (p.phase == core::SessionPhase::kTraining) {
     ImGui::SetNextItemWidth(font * 11.0f);
     if (ImGui::BeginCombo("schedule", core::ScheduleKindName(p.schedule))) {

@@ -62,7 +62,9 @@ void PhaseChart(const TraineeState& t, core::SessionPhase phase, const char* tit
 
 void Comparison(const TraineeState& t) {
   if (t.history.comparisons.empty()) {
-    ImGui::TextDisabled("eyes-open vs eyes-closed: needs trials in both");
+    ImGui::PushTextWrapPos(0.0f);
+    ImGui::TextDisabled("eyes-open vs eyes-closed: needs trials in both conditions");
+    ImGui::PopTextWrapPos();
     return;
   }
   for (const core::ConditionComparison& c : t.history.comparisons) {

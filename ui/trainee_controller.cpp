@@ -142,6 +142,7 @@ void TraineeController::StartSession(bool resume, AppState* state) {
   dev::HapticDevice* device = device_.Lend();
   if (!device) return Post(state, "The device is busy: stop the recording first", Severity::kWarning);
   setup.runner.virtual_time = !device_.realtime();
+  setup.runner.countdown_s = std::clamp(t.settings.countdown_s, 1, 10);
   setup.runner.servo.safety.user_cap_N = state->device.force_cap_N;
 
   SessionRunView& run = t.run;

@@ -64,7 +64,7 @@ bool EyesClosedBlanking(const TraineeState& t) {
 
 std::vector<std::string> TraineeStateKeys() {
   return {"trainee.name",      "trainee.trainees", "trainee.skill",     "trainee.k",         "trainee.run",
-          "trainee.stage",     "trainee.trial",    "trainee.trials",    "trainee.blanked",   "trainee.session",
+          "trainee.stage",     "trainee.trial",    "trainee.results", "trainee.planned",    "trainee.blanked",   "trainee.session",
           "trainee.resumable", "trainee.history",  "trainee.problems",  "trainee.condition", "trainee.phase"};
 }
 
@@ -76,7 +76,8 @@ std::optional<std::string> TraineeStateValue(const TraineeState& t, std::string_
   if (key == "trainee.run") return std::string(RunStageName(t.run.stage));
   if (key == "trainee.stage") return std::string(LiveStageName(t.run.live));
   if (key == "trainee.trial") return std::to_string(t.run.trial);
-  if (key == "trainee.trials") return std::to_string(t.run.results.size());
+  if (key == "trainee.results") return std::to_string(t.run.results.size());
+  if (key == "trainee.planned") return std::to_string(t.settings.trials);
   if (key == "trainee.blanked") return std::string(EyesClosedBlanking(t) ? "true" : "false");
   if (key == "trainee.session") return t.run.session_id;
   if (key == "trainee.resumable") return t.resumable;

@@ -34,6 +34,7 @@ struct SessionSettings {
   core::SessionPhase phase = core::SessionPhase::kTraining;
   core::SessionCondition condition = core::SessionCondition::kEyesOpen;
   int trials = 5;                            // 1..50
+  int countdown_s = 3;                       // hold at the start (training) / wait (playback), 1..10 s
   core::ScheduleKind schedule = core::ScheduleKind::kConstant;
   double gain = 1.0;                         // constant: force multiplier
   double fade_first = 1.0;                   // fading: gain of the first trial

@@ -66,6 +66,7 @@ std::unique_ptr<app::UiHost> OpenHost(const std::string& screen, const std::stri
   options.initial.assets_dir = HST_ASSETS_DIR;
   options.initial.start_device = start.device;
   options.initial.teacher.skill.name = start.skill;
+  options.initial.trainee.skill.name = start.skill;
   // virtual time: the servo loop steps with the frames, so a run repeats exactly
   options.initial.realtime_devices = false;
   options.scale = 1.0f;

@@ -224,5 +224,28 @@ TEST(SimulatedFalcon, SameSeedSameRun) {
   EXPECT_NE(run(7), run(8));
 }
 
+// a trainee session hands the app's device to the session's own loop, whose clock starts again
+// from zero: the simulation carries on instead of freezing until the new clock catches up
+TEST(SimulatedFalcon, ASecondLoopsClockStartingFromZeroContinuesTheSimulation) {
+  const Eigen::Vector3d f(0.2, -0.1, 0.05);
+  const auto run = [&](SimulatedFalcon& falcon, double t0, int ticks) {
+    for (int k = 1; k <= ticks; ++k) {
+      falcon.BeginTick(t0 + k * 0.001);
+      DeviceState s;
+      ASSERT_TRUE(falcon.Read(&s));
+      falcon.WriteForce(f);
+    }
+  };
+  SimulatedFalcon handed(Frictionless()), continuous(Frictionless());
+  ASSERT_TRUE(handed.Open(nullptr));
+  ASSERT_TRUE(continuous.Open(nullptr));
+  run(handed, 0.0, 100);
+  run(handed, 0.0, 100);  // the new loop: 1 ms, 2 ms, ... again (its first tick only re-bases)
+  run(continuous, 0.0, 199);
+  EXPECT_GT(handed.true_velocity_D_m_per_s().norm(), 0.1) << "still moving under the force";
+  EXPECT_LT((handed.true_position_D_m() - continuous.true_position_D_m()).norm(), 1e-12);
+  EXPECT_LT((handed.true_velocity_D_m_per_s() - continuous.true_velocity_D_m_per_s()).norm(), 1e-12);
+}
+
 }  // namespace
 }  // namespace hst::dev

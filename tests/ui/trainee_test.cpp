@@ -219,7 +219,9 @@ TEST_F(TraineeTest, CancelDropsTheTrialLeavesForcesAtZeroAndResumeFinishesTheSes
   ASSERT_TRUE(Running(h.state()));
   ASSERT_TRUE(RunUntil(h, [](const AppState& s) { return !Running(s); }, 60.0));
   EXPECT_EQ(h.state().trainee.run.stage, RunStage::kDone) << h.state().trainee.run.message;
-  EXPECT_EQ(h.state().trainee.run.results.size(), 1u);
+  ASSERT_EQ(h.state().trainee.run.results.size(), 1u);
+  // the device kept moving across the hand-overs between the app's loop and the session's
+  EXPECT_LT(h.state().trainee.run.results[0].record.score.rmse, 0.01) << "guided within a centimetre";
   EXPECT_TRUE(h.state().trainee.resumable.empty());
   EXPECT_TRUE(core::TraineeStore(root_.string()).LoadSession("ann", h.state().trainee.run.session_id).complete);
 }
