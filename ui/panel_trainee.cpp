@@ -297,7 +297,7 @@ void RunControls(const Snapshot& s, Intents* out) {
     ImGui::PopTextWrapPos();
     Expose("trainee.run_message");
   } else if (run.stage == RunStage::kDone) {
-    ImGui::Text("%s: %d trials done", run.session_id.c_str(), static_cast<int>(run.results.size()));
+    ImGui::Text("Session complete: %d trials", static_cast<int>(run.results.size()));
   }
 }
 

@@ -33,7 +33,7 @@ std::optional<double> ExpectedLine(const TraineeState& t) {
 
 void PhaseChart(const TraineeState& t, core::SessionPhase phase, const char* title, const char* name, ImVec2 size) {
   if (!plot::Begin(name, size, {.title = title, .x = {.label = "trial", .integer = true},
-                                .y = {.label = "mean log-likelihood"}, .automation_name = name}))
+                                .y = {.label = "log-lik."}, .automation_name = name}))
     return;
   bool any = false;
   for (core::SessionCondition c : {core::SessionCondition::kEyesOpen, core::SessionCondition::kEyesClosed}) {
@@ -67,10 +67,11 @@ void Comparison(const TraineeState& t) {
     ImGui::PopTextWrapPos();
     return;
   }
+  ImGui::TextDisabled("eyes-open vs eyes-closed");
   for (const core::ConditionComparison& c : t.history.comparisons) {
-    ImGui::Text("%s: open %.2f vs closed %.2f", core::SessionPhaseName(c.phase), c.eyes_open_mean, c.eyes_closed_mean);
-    ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(plot::palette::kSkyBlue), "  %+.1f %% (%d / %d trials)",
-                       100.0 * c.relative_difference, c.eyes_open_trials, c.eyes_closed_trials);
+    ImGui::Text("%s: %+.1f %%", core::SessionPhaseName(c.phase), 100.0 * c.relative_difference);
+    ImGui::TextDisabled("  %.2f (%d) vs %.2f (%d)", c.eyes_open_mean, c.eyes_open_trials, c.eyes_closed_mean,
+                        c.eyes_closed_trials);
     Expose(std::string("trainee.compare.") + core::SessionPhaseName(c.phase));
   }
 }
@@ -83,10 +84,9 @@ void TraineeHistoryPane(const Snapshot& s, Intents* out, ImVec2 size) {
   const float font = ImGui::GetFontSize();
   const float side_w = std::floor(std::min(font * 17.0f, size.x * 0.3f));
   const float chart_w = std::floor((size.x - side_w - 2.0f * style.ItemSpacing.x) * 0.5f);
-  PhaseChart(t, core::SessionPhase::kTraining, "Training (guided)", "trainee.history.training", ImVec2(chart_w, size.y));
+  PhaseChart(t, core::SessionPhase::kTraining, "Training", "trainee.history.training", ImVec2(chart_w, size.y));
   ImGui::SameLine();
-  PhaseChart(t, core::SessionPhase::kPlayback, "Playback (unguided)", "trainee.history.playback",
-             ImVec2(chart_w, size.y));
+  PhaseChart(t, core::SessionPhase::kPlayback, "Playback", "trainee.history.playback", ImVec2(chart_w, size.y));
   ImGui::SameLine();
   ImGui::BeginChild("##trainee_history_side", ImVec2(side_w, size.y), false);
   ImGui::TextDisabled("History (%d trials)", static_cast<int>(t.history.history.rows.size()));

@@ -25,7 +25,7 @@ SceneDescription TraineeScene(const AppState& s, int attempt) {
     return scene;
   }
   const DeviceView& d = s.device;
-  scene.boxes.push_back({d.workspace_min_D_m, d.workspace_max_D_m, {0.55f, 0.57f, 0.62f, 1.0f}});
+  // no workspace box: the camera frames the target and the attempt, so their differences show
   if (!t.skill.reproduction.empty()) {
     SceneTube tube;
     for (Eigen::Index i = 0; i < t.skill.reproduction.mean_D_m.rows(); ++i)
@@ -46,7 +46,7 @@ SceneDescription TraineeScene(const AppState& s, int attempt) {
     ScenePolyline line;
     for (int i = 0; i < traj.samples(); ++i) line.points_D_m.push_back(traj.values.row(i).head<3>().transpose());
     line.color = Color(plot::RoleColor(plot::Role::kTrainee), 1.0f);
-    line.width_px = 2.5f;
+    line.width_px = 3.0f;
     if (line.points_D_m.size() >= 2) scene.polylines.push_back(std::move(line));
   }
   if (running) {

@@ -1,4 +1,4 @@
-// Trainee mode's 3-D view as plain data: the workspace, the target (the skill's GMR mean with its
+// Trainee mode's 3-D view as plain data: the target (the skill's GMR mean with its
 // 2σ tube), the live grip and its path while a trial runs, and the overlay of a finished attempt
 // on the target. While an eyes-closed session runs the scene is empty: no path, no grip, no
 // attempt (the panel draws the "eyes closed" notice instead). A pure function of the state, so

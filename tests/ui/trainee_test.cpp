@@ -6,10 +6,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
+#include <thread>
 
 #include "core/skill_lookup.h"
 #include "core/trainee_store.h"
@@ -224,6 +227,52 @@ TEST_F(TraineeTest, CancelDropsTheTrialLeavesForcesAtZeroAndResumeFinishesTheSes
   EXPECT_LT(h.state().trainee.run.results[0].record.score.rmse, 0.01) << "guided within a centimetre";
   EXPECT_TRUE(h.state().trainee.resumable.empty());
   EXPECT_TRUE(core::TraineeStore(root_.string()).LoadSession("ann", h.state().trainee.run.session_id).complete);
+}
+
+// the interactive window's clocks: the servo loops on their own threads at 1 kHz, the session on
+// its worker; the UI thread keeps drawing frames and sees every stage of the trial as it happens.
+// On a loaded machine without real-time scheduling the loop may miss a deadline: then the safety
+// fault must end the session with a clear message and give the device back, which is checked too.
+TEST_F(TraineeTest, InRealTimeTheUiKeepsDrawingWhileTheSessionRunsAndCancelStopsIt) {
+  AppState initial = Initial("sim:novice:average", 1);
+  initial.realtime_devices = true;
+  initial.trainee.settings.countdown_s = 1;
+  NullHost h(initial);
+  ASSERT_TRUE(h.state().device.realtime);
+  CreateTrainee(h, "ann");
+  h.driver().Click("trainee.start");
+  ASSERT_TRUE(Running(h.state())) << h.state().status.text;
+  std::set<LiveStage> seen;
+  const long frame0 = h.state().frame;
+  for (int i = 0; i < 3000 && Running(h.state()) && h.state().trainee.run.live != LiveStage::kGuiding; ++i) {
+    h.driver().Frames(1);
+    seen.insert(h.state().trainee.run.live);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_TRUE(seen.count(LiveStage::kMovingToStart)) << "the UI drew frames while the device moved to the start";
+  EXPECT_GT(h.state().frame - frame0, 20);
+  const SessionRunView& run = h.state().trainee.run;
+  if (Running(h.state())) {
+    ASSERT_EQ(run.live, LiveStage::kGuiding) << "guidance did not start within 15 s";
+    EXPECT_TRUE(seen.count(LiveStage::kCountdown));
+    h.driver().Click("trainee.cancel");
+    for (int i = 0; i < 400 && Running(h.state()); ++i) {
+      h.driver().Frames(1);
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    EXPECT_EQ(run.stage, RunStage::kCancelled) << run.message;
+  } else {
+    // the loaded-machine path: a missed deadline tripped the safety filter
+    EXPECT_EQ(run.stage, RunStage::kFailed);
+    EXPECT_NE(run.message.find("faulted"), std::string::npos) << run.message;
+    EXPECT_EQ(h.state().status.severity, Severity::kError);
+  }
+  EXPECT_FALSE(Running(h.state()));
+  EXPECT_FALSE(h.app().teacher().device().lent());
+  EXPECT_TRUE(run.results.empty());
+  h.driver().Frames(3);
+  EXPECT_EQ(h.app().teacher().device().latest().guidance.phase, core::GuidancePhase::kIdle);
+  EXPECT_TRUE(h.state().device.connected);
 }
 
 TEST_F(TraineeTest, TheForceOffEndsASessionAndLatchesTheForcesOff) {
