@@ -9,7 +9,6 @@
 # gl* and ImGui's OpenGL2 backend, resolved by whichever GL library the executable links
 set(hst_ui_host_sources
   ${CMAKE_CURRENT_SOURCE_DIR}/ui_host.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/image_io.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ui_screens.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/spin_service.cpp)
 

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "app/image_io.h"
+#include "ui/image_io.h"
 #include "app/ui_host.h"
 #include "app/ui_screens.h"
 #include "core/error.h"
@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < frames; ++i) host.Frame(&idle, 1.0 / 60.0);
     if (!screenshot.empty()) {
       const hst::app::Image image = host.Screenshot(idle);
-      if (!hst::app::WritePng(screenshot, image, &error)) {
+      if (!hst::ui::WritePng(screenshot, image, &error)) {
         std::fprintf(stderr, "skilltrainer: %s\n", error.c_str());
         return kExitFailure;
       }

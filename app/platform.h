@@ -9,7 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "ui/image.h"
+
 namespace hst::app {
+
+// one picture type for screenshots and rendered figures (ui/image.h)
+using Image = ui::Image;
 
 // clang-format off
 struct PlatformOptions {
@@ -17,11 +22,6 @@ struct PlatformOptions {
   int height = 800;
   std::string title = "Skill Trainer";
   bool vsync = true;                         // window only: wait for the display on Present
-};
-
-struct Image {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> rgba;            // rows top-down, 4 bytes per pixel   (width x height x 4)
 };
 // clang-format on
 

@@ -11,7 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "app/image_io.h"
+#include "ui/image_io.h"
 #include "app/spin_service.h"
 #include "ui/scene_renderer.h"
 #include "ui/ui_driver.h"
@@ -130,7 +130,7 @@ ui::ScriptReport UiHost::RunScript(const ui::Script& script, const std::string& 
   return ui::RunScript(script, driver(), [&](const std::string& name) {
     const std::string path = (std::filesystem::path(out_dir) / (name + ".png")).string();
     std::string error;
-    if (!WritePng(path, DriverScreenshot(), &error)) throw std::runtime_error(error);
+    if (!ui::WritePng(path, DriverScreenshot(), &error)) throw std::runtime_error(error);
     return path;
   });
 }

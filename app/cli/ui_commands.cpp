@@ -11,7 +11,7 @@
 #include <memory>
 
 #include "app/cli/commands.h"
-#include "app/image_io.h"
+#include "ui/image_io.h"
 #include "app/ui_host.h"
 #include "app/ui_screens.h"
 
@@ -93,7 +93,7 @@ void RunScreenshot(const ScreenshotArgs& a) {
   }
   const app::Image image = host->Screenshot();
   std::string error;
-  if (!app::WritePng(a.out, image, &error)) throw std::runtime_error(error);
+  if (!ui::WritePng(a.out, image, &error)) throw std::runtime_error(error);
   if (a.json) {
     nlohmann::json j = {{"out", a.out}, {"screen", a.screen}, {"width", image.width}, {"height", image.height},
                         {"frames", frames + 1}};

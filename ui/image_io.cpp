@@ -1,4 +1,4 @@
-#include "app/image_io.h"
+#include "ui/image_io.h"
 
 #include <stb/stb_image_write.h>
 
@@ -9,7 +9,7 @@
 #include <system_error>
 #include <vector>
 
-namespace hst::app {
+namespace hst::ui {
 
 bool WritePng(const std::string& path, const Image& image, std::string* error) {
   if (image.width <= 0 || image.height <= 0 ||
@@ -42,4 +42,4 @@ bool WritePng(const std::string& path, const Image& image, std::string* error) {
   return true;
 }
 
-}  // namespace hst::app
+}  // namespace hst::ui
