@@ -206,7 +206,11 @@ PaperStudy RunPaperStudy(const PaperStudyOptions& o) {
       const TrialRun run = runner.RunTraining(guidance);
       if (!run.ok) throw std::runtime_error("the Falcon alone: " + run.error);
       (paper_gains ? g.falcon_paper_gains_loglik_mean : g.falcon_loglik_mean) = run.score.loglik_mean;
-      if (!paper_gains) g.falcon_rms_error_m = run.guidance_error_m.value_or(0.0);
+      if (!paper_gains) {
+        g.falcon_rms_error_m = run.guidance_error_m.value_or(0.0);
+        g.falcon_reference = runner.reference();
+        g.falcon_trajectory = run.trajectory;
+      }
       falcon->Close();
     }
 

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "core/demo_set.h"
+#include "core/reference_trajectory.h"
 #include "core/skill_model.h"
 #include "core/trainee_session.h"
 
@@ -67,6 +69,8 @@ struct GestureStudy {
   double falcon_loglik_mean = 0.0;       // the Falcon alone along the reproduction (default gains)
   double falcon_paper_gains_loglik_mean = 0.0;  // ... with the paper's gains (N/cm reading)
   double falcon_rms_error_m = 0.0;       // tracking error, default gains
+  core::ReferenceTrajectory falcon_reference;  // the GMR reproduction it followed, with its tube (t from 0, s; m)
+  core::Demonstration falcon_trajectory; // the grip's path under the PID alone, default gains (t from 0, s; x, y, z, m)
   std::vector<NoviceResult> novices;     // novice x condition
   // the paper's comparison, relative difference of mean log-likelihoods, open vs closed
   double training_open = 0.0, training_closed = 0.0, training_difference = 0.0;

@@ -54,7 +54,8 @@ add_dependencies(hst_screens_tests skilltrainer skilltrainer-cli)
 # Mesa's own leaks under ASan are suppressed by the ci test preset (tests/lsan.supp)
 gtest_discover_tests(hst_screens_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS screens)
 
-hst_add_test_program(hst_cli_tests DIR cli LIBS hst_core nlohmann_json::nlohmann_json LABELS cli)
+# stb decodes the PNGs the CLI writes (study figures)
+hst_add_test_program(hst_cli_tests DIR cli LIBS hst_core nlohmann_json::nlohmann_json ${HST_STB_LIBRARY} LABELS cli)
 
 if(HST_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -6,6 +6,7 @@
 
 #include "app/cli/cli_support.h"
 #include "app/cli/commands.h"
+#include "app/cli/study_figures.h"
 #include "core/atomic_file.h"
 #include "core/csv_io.h"
 #include "core/error.h"
@@ -20,6 +21,7 @@ struct StudyArgs {
   int training_trials = 5;
   int playback_trials = 3;
   std::uint64_t seed = 2013;
+  bool figures = true;
   bool json = false;
 };
 
@@ -49,7 +51,15 @@ double MeanK(const std::vector<dev::SelectionRun>& runs, const std::string& meth
 
 std::string Percent(double fraction) { return (fraction >= 0 ? "+" : "") + Fixed(100 * fraction, 1) + " %"; }
 
-std::string SummaryMarkdown(const dev::PaperStudy& study, const StudyArgs& a) {
+// the figures of a gesture that were written, each with its caption
+std::string FiguresMarkdown(const WrittenFigures& figures, std::size_t gesture) {
+  std::string md;
+  for (const StudyFigure& f : figures.written)
+    if (f.gesture == gesture) md += "![" + f.caption + "](" + f.file + ")\n\n*" + f.caption + "*\n\n";
+  return md;
+}
+
+std::string SummaryMarkdown(const dev::PaperStudy& study, const StudyArgs& a, const WrittenFigures& figures) {
   std::string md = "# The paper's experiment on the simulated Falcon\n\n";
   md += "Tonggoed & Charoenseang, \"Human Skill Transfer System via Novint Falcon\" (AIM 2013), Sec. IV, reproduced by "
         "`skilltrainer-cli study paper` (seed " + std::to_string(a.seed) + ", " + std::to_string(a.training_trials) +
@@ -59,6 +69,7 @@ std::string SummaryMarkdown(const dev::PaperStudy& study, const StudyArgs& a) {
         "Log-likelihoods are per point and depend on these units; the paper's are in its own (unstated) units, so "
         "compare signs, orders and relative differences, not absolute values. The novices are the scripted model of "
         "devices/novice_hand.h, not people.\n\n";
+  if (!figures.error.empty()) md += "**Figures missing:** " + figures.error + "\n\n";
   for (std::size_t gi = 0; gi < study.gestures.size(); ++gi) {
     const dev::GestureStudy& g = study.gestures[gi];
     const PaperFigures& p = kPaper[gi < 2 ? gi : 1];
@@ -97,6 +108,7 @@ std::string SummaryMarkdown(const dev::PaperStudy& study, const StudyArgs& a) {
             Fixed(n.before_practice, 2) + " | " + Fixed(n.training_mean, 2) + " | " + Fixed(n.playback_mean, 2) + " | " +
             Fixed(1e3 * n.playback_rmse_m, 2) + " |\n";
     md += "\n";
+    md += FiguresMarkdown(figures, gi);
   }
   md += "Relative difference = (eyes-open mean - eyes-closed mean) / |eyes-closed mean| of the per-point "
         "log-likelihoods (positive: eyes-open better), as the paper reports it.\n";
@@ -171,17 +183,28 @@ void RunStudy(const StudyArgs& a) {
   const fs::path out(a.out);
   core::WriteFileAtomic((out / "selection_runs.csv").string(), runs);
   core::WriteFileAtomic((out / "novices.csv").string(), novices);
-  const std::string md = SummaryMarkdown(study, a);
+  // the tables are safe on disk before the figures are tried: a machine without OSMesa keeps them
+  WrittenFigures figures;
+  if (a.figures) {
+    o.progress("rendering the figures");
+    figures = WriteStudyFigures(StudyFigures(study), a.out);
+  }
+  Json figure_files = Json::array();
+  for (const StudyFigure& f : figures.written) figure_files.push_back(f.file);
+  const std::string md = SummaryMarkdown(study, a, figures);
   core::WriteFileAtomic((out / "summary.md").string(), md);
-  const Json all = {{"out", a.out}, {"seconds", study.seconds}, {"gestures", gestures}};
+  const Json all = {{"out", a.out}, {"seconds", study.seconds}, {"figures", figure_files}, {"gestures", gestures}};
   core::WriteFileAtomic((out / "study.json").string(), all.dump(1) + "\n");
   if (a.json) {
     PrintJson(all);
   } else {
     std::fputs(md.c_str(), stdout);
-    std::printf("\nwrote %s/{summary.md, selection_runs.csv, novices.csv, study.json} and the sessions in %s\n",
-                a.out.c_str(), o.workspace.c_str());
+    std::printf("\nwrote %s/{summary.md, selection_runs.csv, novices.csv, study.json}, %zu figures and the sessions in %s\n",
+                a.out.c_str(), figures.written.size(), o.workspace.c_str());
   }
+  if (!figures.error.empty())
+    throw std::runtime_error("the figures were not all written (" + figures.error +
+                             "); the tables and summary.md are complete. --no-figures skips them.");
 }
 
 }  // namespace
@@ -192,7 +215,7 @@ void RegisterStudyCommands(CLI::App& app) {
   auto a = std::make_shared<StudyArgs>();
   CLI::App* paper = study->add_subcommand(
       "paper", "the AIM 2013 paper's Sec. IV on the simulated Falcon: Tables I-II, Fig. 10, seven novices eyes open/closed");
-  paper->add_option("--out", a->out, "report folder (summary.md, CSV tables, study.json, the sessions)")->required();
+  paper->add_option("--out", a->out, "report folder (summary.md, CSV tables, PNG figures, study.json, the sessions)")->required();
   paper->add_option("--training-trials", a->training_trials, "guided trials per novice and condition")
       ->check(CLI::Range(1, 50))
       ->capture_default_str();
@@ -200,6 +223,7 @@ void RegisterStudyCommands(CLI::App& app) {
       ->check(CLI::Range(1, 50))
       ->capture_default_str();
   paper->add_option("--seed", a->seed, "the expert's and novices' seed")->capture_default_str();
+  paper->add_flag("!--no-figures", a->figures, "write no PNG figures (for machines without OSMesa)");
   paper->add_flag("--json", a->json, "print one JSON object (progress goes to stderr)");
   paper->callback([a] { RunStudy(*a); });
 }

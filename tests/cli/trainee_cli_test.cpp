@@ -4,11 +4,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <filesystem>
 #include <thread>
 
 #include "tests/cli/cli_runner.h"
+#include "tests/cli/png_file.h"
 
 namespace hst::cli_test {
 namespace {
@@ -156,6 +158,59 @@ TEST_F(TraineeCli, TheStudyReproducesThePapersComparison) {
   EXPECT_NE(md.find("| direction-change K |"), std::string::npos);
   EXPECT_NE(md.find("+57.0 %"), std::string::npos);  // the paper's figure beside ours
   EXPECT_TRUE(fs::exists(fs::path(File("study")) / "workspace" / "trainees" / "novice-1-average"));
+
+  // the figures: listed, linked from summary.md, decodable, of their size, and showing their series
+  // in the plot widget's palette (Okabe-Ito: orange, bluish green, blue, vermillion)
+  ASSERT_EQ(j["figures"].size(), 8u) << j["figures"];
+  struct Expected {
+    std::string prefix;
+    int width, height;
+    std::vector<std::array<int, 3>> colors;
+  };
+  const std::vector<Expected> expected = {
+      {"fig10_falcon_alone_", 960, 900, {{230, 159, 0}, {0, 158, 115}}},  // the Falcon, the GMR
+      {"fig11_training_", 960, 540, {{0, 114, 178}, {213, 94, 0}, {240, 228, 66}}},  // open, closed, expected
+      {"fig12_playback_", 960, 540, {{0, 114, 178}, {213, 94, 0}, {240, 228, 66}}},
+      {"tables_selection_", 960, 420, {{0, 158, 115}, {204, 121, 167}}}};
+  for (const std::string gesture : {"lift-push-lower-return", "pull-left-right-forward"}) {
+    for (const Expected& e : expected) {
+      const std::string file = e.prefix + gesture + ".png";
+      EXPECT_NE(md.find("](" + file + ")"), std::string::npos) << file;
+      const PngFile png = ReadPngFile(File("study/" + file));
+      ASSERT_TRUE(png.ok) << file;
+      EXPECT_EQ(png.width, e.width) << file;
+      EXPECT_EQ(png.height, e.height) << file;
+      for (const auto& c : e.colors) EXPECT_GT(CountColor(png, c[0], c[1], c[2]), 150) << file << " lacks a series colour";
+    }
+  }
+}
+
+TEST_F(TraineeCli, AFigureThatCannotBeWrittenIsReportedAndTheTablesStay) {
+  // a folder where the first figure of gesture 2 would go: its PNG cannot be written
+  const std::string blocked = "fig10_falcon_alone_pull-left-right-forward.png";
+  fs::create_directories(fs::path(File("study")) / blocked);
+  const CliRun run = Run({"study", "paper", "--out", File("study"), "--training-trials", "1", "--playback-trials", "1"});
+  EXPECT_EQ(run.exit_code, 1) << run.err;
+  EXPECT_NE(run.err.find("cannot write " + File("study/" + blocked)), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("--no-figures"), std::string::npos) << run.err;
+  for (const char* f : {"summary.md", "selection_runs.csv", "novices.csv", "study.json"})
+    EXPECT_TRUE(fs::exists(fs::path(File("study")) / f)) << f;
+  // the figures before the failure are written and linked, the summary says what is missing
+  const std::string md = ReadWhole(File("study/summary.md"));
+  EXPECT_NE(md.find("**Figures missing:** cannot write"), std::string::npos);
+  EXPECT_NE(md.find("](fig12_playback_lift-push-lower-return.png)"), std::string::npos);
+  EXPECT_EQ(md.find("](fig11_training_pull-left-right-forward.png)"), std::string::npos);
+  EXPECT_TRUE(ReadPngFile(File("study/fig12_playback_lift-push-lower-return.png")).ok);
+}
+
+TEST_F(TraineeCli, TheStudyWithoutFiguresWritesTheTablesAndNoPngs) {
+  const CliRun run = Run({"study", "paper", "--out", File("study"), "--training-trials", "1", "--playback-trials", "1",
+                          "--no-figures", "--json"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_TRUE(run.Json()["figures"].empty());
+  EXPECT_TRUE(fs::exists(File("study/summary.md")));
+  EXPECT_EQ(ReadWhole(File("study/summary.md")).find(".png"), std::string::npos);
+  for (const auto& entry : fs::directory_iterator(File("study"))) EXPECT_NE(entry.path().extension(), ".png") << entry.path();
 }
 
 }  // namespace
