@@ -25,15 +25,18 @@ hst_add_test_program(hst_core_tests DIR core LIBS hst_core nlohmann_json::nlohma
 if(TARGET hst_devices)
   hst_add_test_program(hst_devices_tests DIR devices LIBS hst_devices LABELS devices)
   # tests that run real threads (servo thread, recorder writer, SPSC exchange): the tsan preset
-  # runs exactly the tests labelled `threads`
+  # runs the tests labelled `threads` (and `ui`, below)
   hst_add_test_program(hst_threads_tests DIR threads LIBS hst_devices LABELS threads)
 endif()
 # the hand-spinning experiment on MuJoCo; the rendering tests make their own OSMesa context
 if(TARGET hst_spin)
   hst_add_test_program(hst_spin_tests DIR spinning LIBS hst_spin hst_osmesa LABELS spinning)
+  # the panel's simulation service: MuJoCo jobs on a worker thread polled by the UI thread
+  hst_add_test_program(hst_app_threads_tests DIR threads_app LIBS hst_headless LABELS threads)
 endif()
 # UI logic without GL (imgui + stb only, no renderer): widgets clicked by automation name, plot math,
-# camera and mesh geometry
+# camera and mesh geometry. The tsan preset runs these too: the teacher and trainee tests run the
+# device session's servo loop and the fit and session workers against the UI thread.
 hst_add_test_program(hst_ui_tests DIR ui LIBS hst_ui LABELS ui)
 # screenshot tests: the real UI off-screen (OSMesa) against goldens in tests/golden, the comparator's
 # own tests, the GL linkage rule, and the real window under Xvfb against the off-screen render.
