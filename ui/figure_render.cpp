@@ -169,8 +169,9 @@ void CheckRequest(const std::vector<FigureSpec>& panels, int width, int height) 
 
 Image RenderFigurePanels(const std::vector<FigureSpec>& panels, int width, int height) {
   CheckRequest(panels, width, height);
-  while (glGetError() != GL_NO_ERROR) {
-  }  // errors left by others are not ours to report
+  // errors left by others are not ours to report (bounded: a lost context repeats its error)
+  for (int i = 0; i < 32 && glGetError() != GL_NO_ERROR; ++i) {
+  }
   const SavedGlState saved;
   const OffscreenTarget target(width, height);
   if (!target.complete()) throw FigureRenderError("the figure's off-screen framebuffer is incomplete");
