@@ -53,7 +53,13 @@ target_compile_definitions(hst_screens_tests PRIVATE
   HST_APP_PATH="$<TARGET_FILE:skilltrainer>"
   HST_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
 hst_target_defaults(hst_screens_tests)
-add_dependencies(hst_screens_tests skilltrainer skilltrainer-cli)
+# RenderFigure under a window's context (GLFW + libGL), run under Xvfb by screens/window_figure_test.cpp
+add_executable(hst_window_figure screens/window_figure_main.cpp)
+target_include_directories(hst_window_figure PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(hst_window_figure PRIVATE hst_ui glfw OpenGL::GL)
+hst_target_defaults(hst_window_figure)
+target_compile_definitions(hst_screens_tests PRIVATE HST_WINDOW_FIGURE_PATH="$<TARGET_FILE:hst_window_figure>")
+add_dependencies(hst_screens_tests skilltrainer skilltrainer-cli hst_window_figure)
 # Mesa's own leaks under ASan are suppressed by the ci test preset (tests/lsan.supp)
 gtest_discover_tests(hst_screens_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS screens)
 

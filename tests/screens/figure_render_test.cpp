@@ -13,15 +13,15 @@
 #include <vector>
 
 #include "app/osmesa_context.h"
+#include "tests/screens/sample_figure.h"
 #include "ui/figure_render.h"
 #include "ui/imgui_setup.h"
 
 namespace hst::ui {
 namespace {
 
-// colours no chrome or palette entry uses, so every such pixel belongs to the series
-constexpr ImU32 kMagenta = IM_COL32(255, 0, 255, 255);
-constexpr ImU32 kCyan = IM_COL32(0, 255, 255, 255);
+constexpr ImU32 kMagenta = test::kSampleLineColor;
+constexpr ImU32 kCyan = test::kSampleReferenceColor;
 constexpr ImU32 kRed = IM_COL32(255, 0, 0, 255);
 
 struct Rgb {
@@ -40,18 +40,7 @@ int CountInRow(const Image& im, int y, Rgb c) {
   return n;
 }
 
-// the line y = x over a fixed 0..10 square with a dashed reference line at y = 5
-FigureSpec Diagonal() {
-  FigureSpec f;
-  f.title = "diagonal";
-  f.x = {.label = "x (s)", .range = plot::Range{0, 10}};
-  f.y = {.label = "y (m)", .range = plot::Range{0, 10}};
-  f.lines.push_back({.label = "y = x", .x = {0, 2.5, 5, 7.5, 10}, .y = {0, 2.5, 5, 7.5, 10}, .color = kMagenta,
-                     .thickness = 3.0f});
-  f.references.push_back({.label = "expected", .y = 5.0, .color = kCyan, .dashed = false, .thickness = 2.0f});
-  f.legend = false;
-  return f;
-}
+FigureSpec Diagonal() { return test::SampleFigure(); }
 
 class FigureRender : public ::testing::Test {
  protected:
