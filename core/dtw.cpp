@@ -57,8 +57,10 @@ BandWindows MakeWindows(int N, int M, int band) {
 // x86-64 builds compile the distance kernels twice, for AVX2 and for the baseline, and pick one
 // when the program loads (GCC/Clang function multi-versioning): the distances are most of the
 // work and AVX2 doubles their width. Elsewhere, and with clang (which does not multi-version
-// function templates), there is the one portable version.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// function templates), there is the one portable version. Not under ThreadSanitizer either: the
+// resolver runs while the loader relocates, before TSan's runtime exists, and its instrumented
+// entry crashes the program at start.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define HST_DTW_KERNEL __attribute__((target_clones("avx2", "default")))
 #else
 #define HST_DTW_KERNEL
