@@ -11,7 +11,7 @@
 
 #include <unistd.h>
 
-#include "app/image_io.h"
+#include "ui/image_io.h"
 #include "app/ui_host.h"
 #include "app/ui_screens.h"
 #include "core/error.h"
@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < frames; ++i) host.Frame(&idle, 1.0 / 60.0);
     if (!screenshot.empty()) {
       const hst::app::Image image = host.Screenshot(idle);
-      if (!hst::app::WritePng(screenshot, image, &error)) {
+      if (!hst::ui::WritePng(screenshot, image, &error)) {
         std::fprintf(stderr, "skilltrainer: %s\n", error.c_str());
         return kExitFailure;
       }
