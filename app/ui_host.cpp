@@ -13,7 +13,9 @@
 
 #include "ui/image_io.h"
 #include "app/spin_service.h"
+#include "ui/figure_render.h"
 #include "ui/scene_renderer.h"
+#include "ui/trainee_controller.h"
 #include "ui/ui_driver.h"
 
 namespace hst::app {
@@ -53,6 +55,8 @@ bool UiHost::Open(const HostOptions& options, std::string* error) {
     app_->host_state().status = {"3-D views disabled: " + scene_error, ui::Severity::kWarning, 0.0};
   }
   app_->set_scene_renderer(scene_renderer_.get());
+  // "Export PNG" of the trainee history renders with this host's GL context
+  app_->trainee().set_figure_renderer(&ui::RenderFigurePanels);
   spin_service_ = std::make_unique<SimulatedSpinService>();
   app_->set_spin_service(spin_service_.get());
   if (fonts_.fallback) app_->host_state().status = {fonts_.notice, ui::Severity::kWarning, 0.0};

@@ -9,7 +9,9 @@
 #include "core/error.h"
 #include "core/skill_lookup.h"
 #include "core/trainee_history.h"
+#include "ui/image_io.h"
 #include "ui/session_job.h"
+#include "ui/trainee_figures.h"
 #include "ui/teacher_scene.h"
 
 namespace hst::ui {
@@ -232,6 +234,27 @@ void TraineeController::ExportCsv(AppState* state) {
   }
 }
 
+void TraineeController::ExportPng(AppState* state) {
+  TraineeState& t = state->trainee;
+  if (!store_ || t.trainee.empty()) return Post(state, "Pick a trainee first", Severity::kWarning);
+  if (!render_figures_)
+    return Post(state, "PNG export needs the app's OpenGL renderer, which this host does not have", Severity::kError);
+  try {
+    const std::string name = "history-" + (t.skill.name.empty() ? std::string("all") : t.skill.name) + ".png";
+    const std::string path = (std::filesystem::path(store_->TraineeDir(t.trainee)) / name).string();
+    std::filesystem::create_directories(store_->TraineeDir(t.trainee));
+    // both phases stacked, at a size that reads well in a report
+    const Image image = render_figures_(HistoryFigures(t), 1000, 900);
+    std::string error;
+    if (!WritePng(path, image, &error)) return Post(state, "PNG export failed: " + error, Severity::kError);
+    t.history.exported_png = path;
+    Post(state, "Exported the history charts to " + name);
+  } catch (const std::exception& e) {
+    // FigureRenderError (no context, no framebuffer objects, a GL error) or a file error
+    Post(state, std::string("PNG export failed: ") + e.what(), Severity::kError);
+  }
+}
+
 void TraineeController::BeforeFrame(double dt_s, AppState* state) {
   if (!started_) Start(state);
   if (!job_) return;
@@ -288,6 +311,7 @@ void TraineeController::Apply(const Intents& in, AppState* state) {
   if (i.start) StartSession(false, state);
   if (i.resume) StartSession(true, state);
   if (i.export_csv) ExportCsv(state);
+  if (i.export_png) ExportPng(state);
 }
 
 }  // namespace hst::ui

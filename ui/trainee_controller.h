@@ -12,14 +12,21 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/trainee_store.h"
 #include "ui/app_state.h"
 #include "ui/device_session.h"
+#include "ui/figure.h"
+#include "ui/image.h"
 
 namespace hst::ui {
 
 class SessionJob;
+
+// renders figures stacked into one image (ui/figure_render.h's RenderFigurePanels); installed by
+// hosts that have a GL context, so the GL-free UI tests link no GL
+using FigurePanelsRenderer = Image (*)(const std::vector<FigureSpec>& panels, int width_px, int height_px);
 
 class TraineeController {
  public:
@@ -33,6 +40,8 @@ class TraineeController {
   void BeforeFrame(double dt_s, AppState* state);
   // after each frame: what the user asked for
   void Apply(const Intents& intents, AppState* state);
+
+  void set_figure_renderer(FigurePanelsRenderer renderer) { render_figures_ = renderer; }
 
   // a session worker is running (or ending)
   bool busy() const { return job_ != nullptr; }
@@ -48,10 +57,12 @@ class TraineeController {
   void CollectJob(AppState* state);
   void FinishJob(AppState* state);
   void ExportCsv(AppState* state);
+  void ExportPng(AppState* state);
 
   DeviceSession& device_;
   std::unique_ptr<core::TraineeStore> store_;  // null without a workspace folder
   std::unique_ptr<SessionJob> job_;
+  FigurePanelsRenderer render_figures_ = nullptr;  // null: no PNG export in this host
   bool started_ = false;
   bool stopping_ = false;                        // cancel or force-off sent; waiting for the worker
 };

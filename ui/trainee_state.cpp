@@ -14,6 +14,7 @@ void MergeInto(TraineeIntents* into, const TraineeIntents& o) {
   into->resume = into->resume || o.resume;
   into->cancel = into->cancel || o.cancel;
   into->export_csv = into->export_csv || o.export_csv;
+  into->export_png = into->export_png || o.export_png;
 }
 
 const char* RunStageName(RunStage s) {

@@ -76,6 +76,7 @@ struct TraineeHistoryView {
   core::TraineeHistory history;              // rows of this skill only; problems of every session
   std::vector<core::ConditionComparison> comparisons;
   std::string exported_csv;                  // path of the last CSV export, empty = none yet
+  std::string exported_png;                  // path of the last PNG export of the charts
 };
 
 struct TraineeState {
@@ -99,6 +100,7 @@ struct TraineeIntents {
   bool resume = false;                       // continue `resumable`
   bool cancel = false;                       // stop the trial in progress (not stored)
   bool export_csv = false;                   // the history as CSV into the workspace
+  bool export_png = false;                   // the history charts as PNG into the workspace
 };
 // clang-format on
 

@@ -148,6 +148,21 @@ TEST_F(TraineeSession, BlanksTheViewEyesClosedAndShowsScoresAndHistoryEyesOpen) 
     EXPECT_TRUE(host_->driver().Exists("trainee.compare.training"));
   }
   {
+    SCOPED_TRACE("the history charts exported as PNG with the app's GL context");
+    host_->driver().Click("trainee.export_png");
+    const fs::path png = *workspace_ / "trainees" / "ann" / "history-lift-push-lower-return.png";
+    ASSERT_EQ(s.trainee.history.exported_png, png.string()) << s.status.text;
+    const cv::Mat chart = cv::imread(png.string(), cv::IMREAD_COLOR);
+    ASSERT_EQ(chart.cols, 1000);
+    ASSERT_EQ(chart.rows, 900);
+    // the training panel (top half) holds both conditions' points, the expected line in yellow
+    const cv::Rect top(0, 0, chart.cols, chart.rows / 2);
+    EXPECT_GT(CountNear(chart, top, ui::plot::palette::kSkyBlue, 30), 30) << "eyes-open";
+    EXPECT_GT(CountNear(chart, top, ui::plot::palette::kReddishPurple, 30), 10) << "eyes-closed";
+    EXPECT_GT(CountNear(chart, top, ui::plot::palette::kYellow, 30), 30) << "expected likelihood";
+    host_->driver().MoveAway();
+  }
+  {
     SCOPED_TRACE("both screens against their goldens");
     ComparePolicy policy;
     policy.masks = Masks();

@@ -337,6 +337,11 @@ TEST_F(TraineeTest, ACorruptSessionFileIsReportedAndSkippedInTheHistory) {
   EXPECT_EQ(header.rfind("trainee,session,skill,phase,condition,trial,loglik_mean", 0), 0u) << header;
   EXPECT_NE(row.find("-4.5"), std::string::npos) << row;
   EXPECT_FALSE(std::getline(in, extra) && !extra.empty()) << "one trial, one row";
+  // the charts as PNG need a GL context; without one (this host) the export says so and goes on
+  h.driver().Click("trainee.export_png");
+  EXPECT_EQ(h.state().status.severity, Severity::kError);
+  EXPECT_NE(h.state().status.text.find("PNG export"), std::string::npos) << h.state().status.text;
+  EXPECT_TRUE(t.history.exported_png.empty());
 }
 
 }  // namespace
