@@ -1,6 +1,7 @@
 #include "core/atomic_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -18,7 +19,7 @@ namespace {
 constexpr std::size_t kWriteBufferBytes = 1 << 16;
 
 // what a failed system call means for the user, in words
-std::string Cause(int error_number) {
+std::string Words(int error_number) {
   switch (error_number) {
     case ENOSPC: return "no space left on the disk";
     case EDQUOT: return "disk quota exceeded";
@@ -34,12 +35,51 @@ std::string Cause(int error_number) {
   }
 }
 
+// the pid in ".<name>.<pid>.<n>.tmp" when `entry` is a temporary file of `name`, else 0
+pid_t TempFileOwner(const std::string& entry, const std::string& name) {
+  const std::string prefix = "." + name + ".";
+  constexpr std::string_view kSuffix = ".tmp";
+  if (entry.size() <= prefix.size() + kSuffix.size() || entry.compare(0, prefix.size(), prefix) != 0 ||
+      entry.compare(entry.size() - kSuffix.size(), kSuffix.size(), kSuffix) != 0)
+    return 0;
+  const std::string middle = entry.substr(prefix.size(), entry.size() - prefix.size() - kSuffix.size());
+  const std::size_t dot = middle.find('.');
+  if (dot == std::string::npos || dot == 0 || dot > 9) return 0;
+  long pid = 0;
+  for (std::size_t i = 0; i < middle.size(); ++i) {
+    if (i == dot) continue;
+    if (middle[i] < '0' || middle[i] > '9') return 0;
+    if (i < dot) pid = pid * 10 + (middle[i] - '0');
+  }
+  return static_cast<pid_t>(pid);
+}
+
 std::string ParentFolder(const std::string& path) {
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   return parent.empty() ? std::string(".") : parent.string();
 }
 
-// fsync a folder so a rename inside it is durable; some file systems refuse, which is harmless
+}  // namespace
+
+std::string DescribeFileError(int error_number) {
+  const char* name = nullptr;
+  switch (error_number) {
+    case ENOSPC: name = "ENOSPC"; break;
+    case EDQUOT: name = "EDQUOT"; break;
+    case EFBIG: name = "EFBIG"; break;
+    case EROFS: name = "EROFS"; break;
+    case EACCES: name = "EACCES"; break;
+    case EPERM: name = "EPERM"; break;
+    case ENOENT: name = "ENOENT"; break;
+    case ENOTDIR: name = "ENOTDIR"; break;
+    case EISDIR: name = "EISDIR"; break;
+    case ENAMETOOLONG: name = "ENAMETOOLONG"; break;
+    case EIO: name = "EIO"; break;
+    default: break;
+  }
+  return name ? Words(error_number) + " (" + name + ")" : Words(error_number);
+}
+
 void SyncFolder(const std::string& folder) {
   const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd < 0) return;
@@ -47,13 +87,30 @@ void SyncFolder(const std::string& folder) {
   ::close(fd);
 }
 
-}  // namespace
+int RemoveStaleTempFiles(const std::string& path) {
+  const std::string name = std::filesystem::path(path).filename().string();
+  if (name.empty()) return 0;
+  int removed = 0;
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(ParentFolder(path), ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string entry = it->path().filename().string();
+    const pid_t owner = TempFileOwner(entry, name);
+    // a live owner (or our own pid) may still be writing it; only a gone process's file is stale
+    // (pids are those of this machine: a workspace shared with another machine keeps its temps)
+    if (owner <= 0 || owner == ::getpid() || ::kill(owner, 0) == 0 || errno != ESRCH) continue;
+    if (::unlink(it->path().c_str()) == 0) ++removed;
+  }
+  return removed;
+}
 
 AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
   if (path_.empty()) throw InputError("cannot write a file with an empty name");
   struct stat target {};
   const bool exists = ::stat(path_.c_str(), &target) == 0;
   if (exists && S_ISDIR(target.st_mode)) throw InputError(path_, 0, 0, "cannot write: it is a folder");
+  if (exists && !S_ISREG(target.st_mode))
+    throw InputError(path_, 0, 0, "cannot write: it is a device, pipe or socket, not a regular file");
+  RemoveStaleTempFiles(path_);
 
   // a unique temporary name next to the target, so the final rename never crosses file systems
   static std::atomic<unsigned> counter{0};
@@ -67,7 +124,7 @@ AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
     if (fd_ < 0 && errno != EEXIST) {
       const int e = errno;
       temp_path_.clear();
-      throw InputError(path_, 0, 0, "cannot write into folder '" + folder + "': " + Cause(e));
+      throw InputError(path_, 0, 0, "cannot write into folder '" + folder + "': " + DescribeFileError(e));
     }
   }
   if (fd_ < 0) throw InputError(path_, 0, 0, "cannot create a temporary file in '" + folder + "'");
@@ -124,7 +181,7 @@ void AtomicFileWriter::Fail(const std::string& action, int error_number) {
   fd_ = -1;
   ::unlink(temp_path_.c_str());
   temp_path_.clear();
-  throw InputError(path_, 0, 0, action + ": " + Cause(error_number) + "; the previous file, if any, is unchanged");
+  throw InputError(path_, 0, 0, action + ": " + DescribeFileError(error_number) + "; the previous file, if any, is unchanged");
 }
 
 void WriteFileAtomic(const std::string& path, std::string_view contents) {
@@ -137,7 +194,7 @@ std::string ReadFileLimited(const std::string& path, std::size_t max_bytes) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
     const int e = errno;
-    throw InputError(path, 0, 0, std::string("cannot open: ") + (e == ENOENT ? "no such file" : Cause(e)));
+    throw InputError(path, 0, 0, std::string("cannot open: ") + (e == ENOENT ? "no such file" : DescribeFileError(e)));
   }
   struct stat info {};
   if (::fstat(fd, &info) == 0 && S_ISDIR(info.st_mode)) {
@@ -160,7 +217,7 @@ std::string ReadFileLimited(const std::string& path, std::size_t max_bytes) {
     if (n < 0) {
       const int e = errno;
       ::close(fd);
-      throw InputError(path, 0, 0, std::string("cannot read: ") + Cause(e));
+      throw InputError(path, 0, 0, std::string("cannot read: ") + DescribeFileError(e));
     }
     if (n == 0) break;
     if (contents.size() + static_cast<std::size_t>(n) > max_bytes) throw too_large();

@@ -5,7 +5,9 @@
 // disk (fsync) and then renamed over the target, and the folder itself is fsynced so the rename
 // survives a power cut. A reader therefore sees either the old file or the complete new one, and
 // when anything fails (read-only folder, disk full) the old file is left untouched, the temporary
-// file is removed and an InputError names the path and the cause.
+// file is removed and an InputError names the path and the cause. A temporary file left by a
+// process that was killed (".<name>.<pid>.<n>.tmp", never read as data: loaders skip dot-files)
+// is removed by the next write of the same target once that process is gone.
 #pragma once
 
 #include <cstddef>
@@ -13,6 +15,16 @@
 #include <string_view>
 
 namespace hst::core {
+
+// what a failed file operation's errno means, in words ("no space left on the disk (ENOSPC)")
+std::string DescribeFileError(int error_number);
+
+// the temporary files of dead processes next to `path` (".<name>.<pid>.<n>.tmp"), removed; returns
+// how many. AtomicFileWriter calls it for its target; exposed for tests and for clean-up on start
+int RemoveStaleTempFiles(const std::string& path);
+
+// fsync a folder so renames inside it survive a power cut (best effort: some file systems refuse)
+void SyncFolder(const std::string& folder);
 
 // write a whole file atomically; throws InputError naming `path` on failure
 void WriteFileAtomic(const std::string& path, std::string_view contents);
@@ -25,7 +37,9 @@ std::string ReadFileLimited(const std::string& path, std::size_t max_bytes);
 // removes the temporary file and leaves the target as it was
 class AtomicFileWriter {
  public:
-  explicit AtomicFileWriter(std::string path);  // creates the temporary file; throws InputError
+  // creates the temporary file; throws InputError (also when the target exists and is not a
+  // regular file: a rename would replace a device, pipe or socket with a file)
+  explicit AtomicFileWriter(std::string path);
   ~AtomicFileWriter();
   AtomicFileWriter(const AtomicFileWriter&) = delete;
   AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;

@@ -1,6 +1,10 @@
 #include "core/trainee_store.h"
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <system_error>
@@ -27,7 +31,42 @@ std::string Join(const std::string& a, const std::string& b) { return (fs::path(
 void MakeFolder(const std::string& path) {
   std::error_code ec;
   fs::create_directories(path, ec);
-  if (ec) throw InputError(path + ": cannot create the folder: " + ec.message());
+  if (ec) throw InputError(path + ": cannot create the folder: " + DescribeFileError(ec.value()));
+}
+
+// a folder being built before it is renamed into place: ".<final name>.<pid>.tmp"
+std::string StagingName(const std::string& final_name) {
+  return "." + final_name + "." + std::to_string(::getpid()) + ".tmp";
+}
+
+// staging folders in `parent` left by processes that are gone (killed while creating), removed
+void RemoveStaleStagingFolders(const fs::path& parent) {
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() < 6 || name[0] != '.' || name.compare(name.size() - 4, 4, ".tmp") != 0) continue;
+    const std::string rest = name.substr(0, name.size() - 4);
+    const std::size_t dot = rest.rfind('.');
+    if (dot == std::string::npos || dot + 1 == rest.size()) continue;
+    const std::string digits = rest.substr(dot + 1);
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t owner = static_cast<pid_t>(std::stol(digits));
+    if (owner <= 0 || owner == ::getpid() || ::kill(owner, 0) == 0 || errno != ESRCH) continue;
+    stale.push_back(it->path());
+  }
+  for (const fs::path& p : stale) fs::remove_all(p, ec);
+}
+
+// publish a fully written staging folder under its final name (atomic), durably
+void PublishFolder(const fs::path& staging, const fs::path& final_dir) {
+  std::error_code ec;
+  fs::rename(staging, final_dir, ec);
+  if (ec) {
+    fs::remove_all(staging, ec);
+    throw InputError(final_dir.string() + ": cannot create the folder: " + DescribeFileError(ec.value()));
+  }
+  SyncFolder(final_dir.parent_path().string());
 }
 
 // the parsed document of a small JSON file of ours: an object with the expected kind and version
@@ -148,6 +187,7 @@ std::vector<std::string> TraineeStore::TraineeNames(std::vector<std::string>* pr
   if (!fs::is_directory(folder, ec)) return names;
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
     const std::string name = entry.path().filename().string();
+    if (name.rfind('.', 0) == 0) continue;  // a trainee being created (see CreateTrainee)
     try {
       ValidateName(name, "trainee");
       LoadTrainee(name);
@@ -169,10 +209,29 @@ TraineeProfile TraineeStore::CreateTrainee(const std::string& name, const std::s
   if (HasTrainee(name)) throw InputError("trainee '" + name + "' already exists in " + Join(root_, "trainees"));
   TraineeProfile p{name, UtcNow(), notes};
   const std::string dir = TraineeDir(name);
-  MakeFolder(Join(dir, "sessions"));
   const Json doc = {{"schema_version", kSchemaVersion}, {"kind", "trainee"}, {"name", p.name},
                     {"created_utc", p.created_utc},     {"notes", p.notes}};
-  WriteFileAtomic(Join(dir, "profile.json"), doc.dump(1) + "\n");
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    // the folder exists without a profile (made by Workspace::CreateTrainee): complete it in place
+    MakeFolder(Join(dir, "sessions"));
+    WriteFileAtomic(Join(dir, "profile.json"), doc.dump(1) + "\n");
+    return p;
+  }
+  // built aside and renamed into place, so a crash never leaves a trainee without a profile
+  const fs::path parent = fs::path(dir).parent_path();
+  MakeFolder(parent.string());
+  RemoveStaleStagingFolders(parent);
+  const fs::path staging = parent / StagingName(name);
+  fs::remove_all(staging, ec);
+  try {
+    MakeFolder((staging / "sessions").string());
+    WriteFileAtomic((staging / "profile.json").string(), doc.dump(1) + "\n");
+  } catch (...) {
+    fs::remove_all(staging, ec);
+    throw;
+  }
+  PublishFolder(staging, dir);
   return p;
 }
 
@@ -192,11 +251,13 @@ TraineeProfile TraineeStore::EnsureTrainee(const std::string& name) {
   return HasTrainee(name) ? LoadTrainee(name) : CreateTrainee(name);
 }
 
-void TraineeStore::WriteSessionFile(const SessionRecord& s) const {
+void TraineeStore::WriteSessionFile(const SessionRecord& s) const { WriteSessionFile(s, SessionDir(s.trainee, s.id)); }
+
+void TraineeStore::WriteSessionFile(const SessionRecord& s, const std::string& folder) const {
   const Json doc = {{"schema_version", kSchemaVersion}, {"kind", "trainee-session"}, {"id", s.id},
                     {"trainee", s.trainee},            {"started_utc", s.started_utc}, {"complete", s.complete},
                     {"plan", PlanToJson(s.plan)}};
-  WriteFileAtomic(Join(SessionDir(s.trainee, s.id), "session.json"), doc.dump(1) + "\n");
+  WriteFileAtomic(Join(folder, "session.json"), doc.dump(1) + "\n");
 }
 
 SessionRecord TraineeStore::ReadSessionFile(const std::string& trainee, const std::string& id) const {
@@ -236,9 +297,25 @@ SessionRecord TraineeStore::CreateSession(const std::string& trainee, const Sess
   s.trainee = trainee;
   s.plan = plan;
   s.started_utc = UtcNow();
-  MakeFolder(SessionDir(trainee, s.id));
-  SaveSkillModel(Join(SessionDir(trainee, s.id), "model.json"), model);
-  WriteSessionFile(s);
+  // model.json and session.json are written into a hidden folder that is then renamed into place:
+  // a crash never leaves a session folder without them (listings would report it forever)
+  const fs::path final_dir = SessionDir(trainee, s.id);
+  RemoveStaleStagingFolders(sessions);
+  const fs::path staging = sessions / StagingName(s.id);
+  fs::remove_all(staging, ec);
+  try {
+    MakeFolder(staging.string());
+    SaveSkillModel((staging / "model.json").string(), model);
+    WriteSessionFile(s, staging.string());
+  } catch (...) {
+    fs::remove_all(staging, ec);
+    throw;
+  }
+  if (fs::exists(final_dir, ec)) {
+    fs::remove_all(staging, ec);
+    throw InputError(final_dir.string() + ": a session of that id exists already (another program is creating sessions?)");
+  }
+  PublishFolder(staging, final_dir);
   return s;
 }
 
@@ -266,6 +343,9 @@ SessionRecord TraineeStore::LoadSession(const std::string& trainee, const std::s
     }
   }
   std::sort(s.trials.begin(), s.trials.end(), [](const TrialRecord& a, const TrialRecord& b) { return a.index < b.index; });
+  // every planned trial stored is a complete session even when the process died before it could
+  // mark it so (FinishSession comes after the last trial)
+  if (!s.trials.empty() && s.next_trial() >= s.plan.trials) s.complete = true;
   return s;
 }
 
@@ -279,8 +359,10 @@ std::vector<SessionSummary> TraineeStore::ListSessions(const std::string& traine
   std::error_code ec;
   if (!fs::is_directory(sessions, ec)) return list;
   std::vector<std::string> ids;
+  // hidden folders are sessions being created (or left by a crash while creating): not sessions yet
   for (const auto& entry : fs::directory_iterator(sessions, ec))
-    if (entry.is_directory()) ids.push_back(entry.path().filename().string());
+    if (entry.is_directory() && entry.path().filename().string().rfind('.', 0) != 0)
+      ids.push_back(entry.path().filename().string());
   std::sort(ids.begin(), ids.end());
   for (const std::string& id : ids) {
     try {

@@ -9,7 +9,9 @@
 //   <root>/trainees/<name>/sessions/<id>/trial_NNN.json  its scores; written after the CSV, so a
 //                                                        trial exists once its JSON does
 // Every write is atomic (core/atomic_file.h): a crash loses at most the trial in progress, and a
-// session whose trials fall short of the plan can be resumed. Session ids are
+// session whose trials fall short of the plan can be resumed. New trainees and sessions are built
+// in a hidden folder (".<name>.<pid>.tmp") and renamed into place, so a crash never leaves one
+// without its profile or session.json; listings skip hidden folders. Session ids are
 // NNNN-<skill>-<phase>-<condition>, numbered per trainee. A file that cannot be read (hostile,
 // corrupt, from a newer version) is an InputError naming the file (and line for JSON syntax);
 // listings report such sessions and trials in `problems` and skip them instead of failing.
@@ -80,6 +82,7 @@ class TraineeStore {
 
  private:
   void WriteSessionFile(const SessionRecord& session) const;
+  void WriteSessionFile(const SessionRecord& session, const std::string& folder) const;
   SessionRecord ReadSessionFile(const std::string& trainee, const std::string& id) const;
 
   std::string root_;

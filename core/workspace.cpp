@@ -49,6 +49,24 @@ std::vector<std::string> CsvStems(const fs::path& dir) {
   return names;
 }
 
+// the stems of `dir`'s "<stem>.csv.partial" files (the recorder's file while it records) with valid
+// names, sorted
+std::vector<std::string> PartialStems(const fs::path& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  constexpr std::string_view kSuffix = ".csv.partial";
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= kSuffix.size() || name.compare(name.size() - kSuffix.size(), kSuffix.size(), kSuffix) != 0 ||
+        !it->is_regular_file(ec))
+      continue;
+    const std::string stem = name.substr(0, name.size() - kSuffix.size());
+    if (!NameProblem(stem)) names.push_back(stem);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
 // NN of "demo_NN" (0 when the name has another form)
 int DemoNumber(const std::string& stem) {
   if (stem.rfind("demo_", 0) != 0 || stem.size() == 5) return 0;
@@ -63,7 +81,7 @@ int DemoNumber(const std::string& stem) {
 void CreateFolder(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir.string(), 0, 0, "cannot create the folder: " + ec.message());
+  if (ec) throw InputError(dir.string(), 0, 0, "cannot create the folder: " + DescribeFileError(ec.value()));
 }
 
 void MoveFile(const fs::path& from, const fs::path& to) {
@@ -183,6 +201,18 @@ SkillContents Workspace::LoadSkill(std::string_view skill) const {
       out.problems.push_back(std::string("skipped ") + e.what());
     }
   }
+  for (const std::string& stem : PartialStems(dir / "demos")) {
+    const std::string path = (dir / "demos" / (stem + ".csv.partial")).string();
+    DemoFile file{stem, path, 0, 0.0};
+    try {
+      const Demonstration demo = LoadDemoFile(path);
+      file.samples = demo.samples();
+      file.duration_s = demo.input(file.samples - 1) - demo.input(0);
+    } catch (const InputError&) {
+      // killed before the first rows reached the disk: nothing to keep, not a problem of the skill
+    }
+    out.interrupted.push_back(std::move(file));
+  }
   const std::string model = ModelPath(skill);
   if (fs::exists(model, ec)) {
     try {
@@ -207,6 +237,8 @@ std::string Workspace::NextDemoPath(std::string_view skill) const {
   int highest = 0;
   for (const fs::path& sub : {dir / "demos", dir / "trash"})
     for (const std::string& stem : CsvStems(sub)) highest = std::max(highest, DemoNumber(stem));
+  // an interrupted recording keeps its number: the recorder truncates the .partial it opens
+  for (const std::string& stem : PartialStems(dir / "demos")) highest = std::max(highest, DemoNumber(stem));
   CreateFolder(dir / "demos");
   std::string number = std::to_string(highest + 1);
   if (number.size() < 2) number.insert(0, "0");
@@ -266,6 +298,17 @@ void Workspace::RenameDemo(std::string_view skill, std::string_view demo, std::s
   std::error_code ec;
   if (!fs::exists(from, ec)) throw InputError(from.string(), 0, 0, "no such demonstration");
   if (fs::exists(to, ec)) throw InputError(to.string(), 0, 0, "a demonstration of that name exists already");
+  MoveFile(from, to);
+}
+
+void Workspace::KeepInterruptedRecording(std::string_view skill, std::string_view demo) const {
+  ValidateName(demo, "demo");
+  const fs::path dir = fs::path(SkillDir(skill)) / "demos";
+  const fs::path from = dir / (std::string(demo) + ".csv.partial"), to = dir / (std::string(demo) + ".csv");
+  std::error_code ec;
+  if (!fs::exists(from, ec)) throw InputError(from.string(), 0, 0, "no such interrupted recording");
+  if (fs::exists(to, ec)) throw InputError(to.string(), 0, 0, "a demonstration of that name exists already");
+  LoadDemoFile(from.string());  // throws when nothing readable reached the disk
   MoveFile(from, to);
 }
 

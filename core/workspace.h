@@ -44,6 +44,9 @@ struct SkillContents {
   std::vector<DemoFile> files;               // where each demo came from, same order                  (M)
   std::optional<SkillModel> model;           // model.json when present and valid
   std::string notes;                         // notes.txt (empty when absent)
+  std::vector<DemoFile> interrupted;         // demos/<demo>.csv.partial: recordings cut off by a crash,
+                                             // readable up to the last flush; not used as demos
+                                             // (samples 0 when nothing readable reached the disk)
   std::vector<std::string> problems;         // one sentence per file that was skipped (names the file)
 };
 
@@ -84,7 +87,7 @@ class Workspace {
   SkillContents LoadSkill(std::string_view skill) const;
 
   // the path for the next recording, demos/demo_NN.csv with NN one past the highest in use
-  // (also counting the trash, so a restored demo never collides)
+  // (also counting the trash and interrupted recordings, so neither is ever overwritten)
   std::string NextDemoPath(std::string_view skill) const;
   // move a demo to trash/ (undo-safe delete); returns the path it now has
   std::string DiscardDemo(std::string_view skill, std::string_view demo) const;
@@ -94,6 +97,9 @@ class Workspace {
   std::vector<std::string> DiscardedDemos(std::string_view skill) const;
   // rename demos/<demo>.csv to demos/<new_name>.csv (InputError when taken or invalid)
   void RenameDemo(std::string_view skill, std::string_view demo, std::string_view new_name) const;
+  // keep an interrupted recording: demos/<demo>.csv.partial becomes demos/<demo>.csv (InputError
+  // when there is none, the name is taken, or it holds no readable sample)
+  void KeepInterruptedRecording(std::string_view skill, std::string_view demo) const;
 
   void SaveModel(std::string_view skill, const SkillModel& model) const;
   void SaveNotes(std::string_view skill, std::string_view notes) const;

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 
 namespace hst::dev {
@@ -26,16 +27,17 @@ std::int64_t MonotonicNs() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
 }
 
-// write every byte, retrying short writes and interruptions; false on error (errno set)
-bool WriteAll(int fd, const char* data, std::size_t size) {
-  while (size > 0) {
-    const ssize_t n = ::write(fd, data, size);
+// write every byte, retrying short writes and interruptions; false on error (errno set), with
+// *written the bytes that did reach the file
+bool WriteAll(int fd, const char* data, std::size_t size, std::size_t* written) {
+  *written = 0;
+  while (*written < size) {
+    const ssize_t n = ::write(fd, data + *written, size - *written);
     if (n < 0) {
       if (errno == EINTR) continue;
       return false;
     }
-    data += n;
-    size -= static_cast<std::size_t>(n);
+    *written += static_cast<std::size_t>(n);
   }
   return true;
 }
@@ -47,7 +49,8 @@ void CheckWritableFolder(const std::string& path, const std::string& folder) {
     throw core::InputError(path, 0, 0, "cannot record here: the folder '" + folder + "' does not exist");
   }
   if (::access(folder.c_str(), W_OK) != 0) {
-    throw core::InputError(path, 0, 0, "cannot record here: the folder '" + folder + "' is not writable");
+    throw core::InputError(path, 0, 0, "cannot record here: the folder '" + folder +
+                                           "' is not writable: " + core::DescribeFileError(errno));
   }
 }
 
@@ -206,6 +209,7 @@ void Recorder::Handle(const Item& item) {
   switch (item.kind) {
     case ItemKind::kBegin: {
       if (fd_ >= 0) CloseFile(true);
+      failed_ = false;
       std::string path;
       {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -225,7 +229,13 @@ void Recorder::Handle(const Item& item) {
       break;
     }
     case ItemKind::kSample: {
-      if (fd_ < 0) break;
+      if (fd_ < 0) {
+        if (failed_) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          ++counters_.samples_unwritten;
+        }
+        break;
+      }
       const RecordSample& s = item.sample;
       char row[256];
       const int len = std::snprintf(row, sizeof(row), "%.6f,%.7f,%.7f,%.7f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%u\n", s.t_s,
@@ -238,6 +248,7 @@ void Recorder::Handle(const Item& item) {
     }
     case ItemKind::kEnd:
       if (fd_ >= 0) CloseFile(true);
+      failed_ = false;
       break;
   }
 }
@@ -247,15 +258,20 @@ void Recorder::OpenFile(const std::string& path) {
   partial_path_ = path + ".partial";
   fd_ = ::open(partial_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) {
-    Fail(partial_path_ + ": cannot create the recording: " + std::strerror(errno));
+    Fail(partial_path_ + ": cannot create the recording: " + core::DescribeFileError(errno));
     return;
   }
   rows_.clear();
   pending_rows_ = 0;
-  if (!WriteAll(fd_, kHeader, std::strlen(kHeader))) {
-    Fail(partial_path_ + ": cannot write the recording: " + std::strerror(errno));
+  file_bytes_ = 0;
+  std::size_t written = 0;
+  if (!WriteAll(fd_, kHeader, std::strlen(kHeader), &written)) {
+    const int error_number = errno;
+    rows_.clear();
+    FailWrite(error_number, 0);
     return;
   }
+  file_bytes_ = static_cast<off_t>(std::strlen(kHeader));
   last_flush_ns_ = MonotonicNs();
 }
 
@@ -264,10 +280,12 @@ void Recorder::FlushRows(bool force) {
   const std::int64_t now = MonotonicNs();
   if (!force && static_cast<double>(now - last_flush_ns_) * 1e-9 < options_.flush_period_s) return;
   // whole rows only, so a reader after a crash never sees a torn line
-  if (!WriteAll(fd_, rows_.data(), rows_.size())) {
-    Fail(partial_path_ + ": cannot write the recording: " + std::strerror(errno));
+  std::size_t written = 0;
+  if (!WriteAll(fd_, rows_.data(), rows_.size(), &written)) {
+    FailWrite(errno, written);
     return;
   }
+  file_bytes_ += static_cast<off_t>(rows_.size());
   rows_.clear();
   last_flush_ns_ = now;
   std::lock_guard<std::mutex> lock(mutex_);
@@ -278,23 +296,49 @@ void Recorder::FlushRows(bool force) {
 void Recorder::CloseFile(bool publish) {
   FlushRows(true);
   if (fd_ < 0) return;  // failed while flushing
-  const bool synced = ::fsync(fd_) == 0;
-  ::close(fd_);
+  // a full disk may only show at fsync or close (delayed allocation): both count as write errors
+  int error_number = ::fsync(fd_) == 0 ? 0 : errno;
+  if (::close(fd_) != 0 && error_number == 0) error_number = errno;
   fd_ = -1;
   if (!publish) return;
-  if (!synced || std::rename(partial_path_.c_str(), path_.c_str()) != 0) {
-    Fail(path_ + ": cannot finish the recording: " + std::strerror(errno));
+  if (error_number != 0) {
+    Fail(partial_path_ + ": cannot finish the recording: " + core::DescribeFileError(error_number) +
+         "; what reached the disk stays in this file");
     return;
   }
+  if (std::rename(partial_path_.c_str(), path_.c_str()) != 0) {
+    Fail(path_ + ": cannot publish the recording (rename from .partial): " + core::DescribeFileError(errno) +
+         "; the recording stays in " + partial_path_);
+    return;
+  }
+  core::SyncFolder(FolderOf(path_));  // the published name survives a power cut
   std::lock_guard<std::mutex> lock(mutex_);
   ++counters_.files_completed;
   last_file_ = path_;
+}
+
+void Recorder::FailWrite(int error_number, std::size_t written) {
+  // keep the whole rows that reached the file before the error and cut off a torn one
+  const std::size_t last_newline = written == 0 ? std::string::npos : rows_.rfind('\n', written - 1);
+  const std::size_t kept = last_newline == std::string::npos ? 0 : last_newline + 1;
+  const std::uint64_t kept_rows = static_cast<std::uint64_t>(std::count(rows_.begin(), rows_.begin() + kept, '\n'));
+  const int truncate_error = ::ftruncate(fd_, file_bytes_ + static_cast<off_t>(kept)) == 0 ? 0 : errno;
+  std::string message = partial_path_ + ": cannot write the recording: " + core::DescribeFileError(error_number);
+  message += truncate_error == 0 ? "; the rows written before the error are kept in this file (whole rows)"
+                                 : "; the file may end in a torn row (" + core::DescribeFileError(truncate_error) + ")";
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    counters_.samples_written += kept_rows;
+    counters_.samples_unwritten += pending_rows_ - kept_rows;
+  }
+  Fail(message);
 }
 
 void Recorder::Fail(const std::string& message) {
   // keep the partial file: whatever reached it is still a readable recording
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
+  failed_ = true;
   rows_.clear();
   pending_rows_ = 0;
   std::lock_guard<std::mutex> lock(mutex_);

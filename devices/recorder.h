@@ -16,6 +16,8 @@
 // order, because the servo thread turns them into begin/end markers in the same ring as the data.
 #pragma once
 
+#include <sys/types.h>
+
 #include <Eigen/Core>
 #include <atomic>
 #include <cstdint>
@@ -50,6 +52,7 @@ struct RecorderCounters {
   std::uint64_t samples_dropped = 0;     // samples lost because the ring was full
   int files_completed = 0;               // recordings published under their final name
   int files_failed = 0;                  // recordings abandoned after an I/O error
+  std::uint64_t samples_unwritten = 0;   // samples of a failed recording that never reached its file
 };
 // clang-format on
 
@@ -78,7 +81,9 @@ class Recorder {
   std::size_t Pump();
 
   RecorderCounters counters() const;
-  // the last I/O error (empty when none); cleared by reading
+  // the last I/O error (empty when none); cleared by reading. It names the file and the cause
+  // ("<path>.partial: cannot write the recording: no space left on the disk (ENOSPC); ..."); the
+  // rows written before the error stay in the .partial file, whole rows only
   std::string TakeError();
   // the final path of the last recording published
   std::string last_file() const;
@@ -102,6 +107,8 @@ class Recorder {
   void OpenFile(const std::string& path);
   void FlushRows(bool force);   // write the formatted rows when the flush period has passed (or force)
   void CloseFile(bool publish); // flush, fsync, close and (publish) rename to the final name
+  // a write to the open file failed after `written` bytes of rows_: keep its whole rows, Fail
+  void FailWrite(int error_number, std::size_t written);
   void Fail(const std::string& message);
   void WriterMain();
 
@@ -136,6 +143,8 @@ class Recorder {
   std::string partial_path_;  // what is being written
   std::string rows_;          // formatted rows not yet written
   std::uint64_t pending_rows_ = 0;  // rows formatted since the last counter update
+  off_t file_bytes_ = 0;      // bytes of whole rows in the open file (a failed write is cut back to it)
+  bool failed_ = false;       // the current recording failed: its samples are counted as unwritten
   std::int64_t last_flush_ns_ = 0;
   std::mutex pump_mutex_;     // Pump from the writer thread vs. the destructor's final drain
 

@@ -27,6 +27,12 @@ if(TARGET hst_devices)
   # tests that run real threads (servo thread, recorder writer, SPSC exchange): the tsan preset
   # runs exactly the tests labelled `threads`
   hst_add_test_program(hst_threads_tests DIR threads LIBS hst_devices LABELS threads)
+  # crash consistency (random SIGKILLs of a recording, saving, training process) and disk-full /
+  # read-only folders; they run the CLI, so it is built first
+  hst_add_test_program(hst_crash_tests DIR crash LIBS hst_devices nlohmann_json::nlohmann_json LABELS crash)
+  if(TARGET hst_crash_tests)
+    add_dependencies(hst_crash_tests skilltrainer-cli)
+  endif()
 endif()
 # the hand-spinning experiment on MuJoCo; the rendering tests make their own OSMesa context
 if(TARGET hst_spin)

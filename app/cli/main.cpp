@@ -1,8 +1,10 @@
 // skilltrainer-cli: the learning core, the devices and the headless UI from a terminal.
+#include <cerrno>
 #include <cstdio>
 #include <exception>
 
 #include "app/cli/commands.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 
 int main(int argc, char** argv) {
@@ -42,5 +44,11 @@ int main(int argc, char** argv) {
     return hst::cli::kExitFailure;
   }
   if (argc == 1) std::puts(app.help().c_str());
+  // a full disk or closed pipe behind stdout must not pass for success (`... --json > out.json`)
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "error: cannot write the output (stdout): %s\n",
+                 hst::core::DescribeFileError(errno != 0 ? errno : EIO).c_str());
+    return hst::cli::kExitFailure;
+  }
   return hst::cli::kExitOk;
 }
