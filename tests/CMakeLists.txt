@@ -25,7 +25,7 @@ hst_add_test_program(hst_core_tests DIR core LIBS hst_core nlohmann_json::nlohma
 if(TARGET hst_devices)
   hst_add_test_program(hst_devices_tests DIR devices LIBS hst_devices LABELS devices)
   # tests that run real threads (servo thread, recorder writer, SPSC exchange): the tsan preset
-  # runs exactly the tests labelled `threads`
+  # runs the tests labelled `threads` (and `ui`, below)
   hst_add_test_program(hst_threads_tests DIR threads LIBS hst_devices LABELS threads)
   # crash consistency (random SIGKILLs of a recording, saving, training process) and disk-full /
   # read-only folders; they run the CLI, so it is built first
@@ -37,9 +37,12 @@ endif()
 # the hand-spinning experiment on MuJoCo; the rendering tests make their own OSMesa context
 if(TARGET hst_spin)
   hst_add_test_program(hst_spin_tests DIR spinning LIBS hst_spin hst_osmesa LABELS spinning)
+  # the panel's simulation service: MuJoCo jobs on a worker thread polled by the UI thread
+  hst_add_test_program(hst_app_threads_tests DIR threads_app LIBS hst_headless LABELS threads)
 endif()
 # UI logic without GL (imgui + stb only, no renderer): widgets clicked by automation name, plot math,
-# camera and mesh geometry
+# camera and mesh geometry. The tsan preset runs these too: the teacher and trainee tests run the
+# device session's servo loop and the fit and session workers against the UI thread.
 hst_add_test_program(hst_ui_tests DIR ui LIBS hst_ui LABELS ui)
 # screenshot tests: the real UI off-screen (OSMesa) against goldens in tests/golden, the comparator's
 # own tests, the GL linkage rule, and the real window under Xvfb against the off-screen render.
@@ -56,11 +59,18 @@ target_compile_definitions(hst_screens_tests PRIVATE
   HST_APP_PATH="$<TARGET_FILE:skilltrainer>"
   HST_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
 hst_target_defaults(hst_screens_tests)
-add_dependencies(hst_screens_tests skilltrainer skilltrainer-cli)
+# RenderFigure under a window's context (GLFW + libGL), run under Xvfb by screens/window_figure_test.cpp
+add_executable(hst_window_figure screens/window_figure_main.cpp)
+target_include_directories(hst_window_figure PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(hst_window_figure PRIVATE hst_ui glfw OpenGL::GL)
+hst_target_defaults(hst_window_figure)
+target_compile_definitions(hst_screens_tests PRIVATE HST_WINDOW_FIGURE_PATH="$<TARGET_FILE:hst_window_figure>")
+add_dependencies(hst_screens_tests skilltrainer skilltrainer-cli hst_window_figure)
 # Mesa's own leaks under ASan are suppressed by the ci test preset (tests/lsan.supp)
 gtest_discover_tests(hst_screens_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS screens)
 
-hst_add_test_program(hst_cli_tests DIR cli LIBS hst_core nlohmann_json::nlohmann_json LABELS cli)
+# stb decodes the PNGs the CLI writes (study figures)
+hst_add_test_program(hst_cli_tests DIR cli LIBS hst_core nlohmann_json::nlohmann_json ${HST_STB_LIBRARY} LABELS cli)
 
 if(HST_BUILD_BENCHMARKS)
   add_subdirectory(bench)
