@@ -22,7 +22,6 @@ option(HST_WARNINGS_AS_ERRORS "treat compiler warnings as errors"            OFF
 option(HST_SANITIZE         "build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(HST_SANITIZE_THREAD  "build with ThreadSanitizer"                      OFF)
 option(HST_BUILD_FUZZERS    "build the libFuzzer targets in tests/fuzz (clang; ASan + UBSan)" OFF)
-option(HST_FUZZ_UI_SCRIPT   "also the ui_script fuzzer (a clang build of the whole UI; not yet verified)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(HstOptions)

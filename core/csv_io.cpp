@@ -115,13 +115,16 @@ class LineReader {
 };
 
 // split one line into fields (see the format in csv_io.h); reuses the strings in *fields
-void SplitFields(std::string_view line, const std::string& file, long line_number, std::vector<std::string>* fields) {
+void SplitFields(std::string_view line, const std::string& file, long line_number, int max_fields,
+                 std::vector<std::string>* fields) {
   std::size_t count = 0;
   std::size_t i = 0;
   const auto fail = [&](const std::string& what) {
     throw InputError(file, line_number, static_cast<long>(count + 1), what);
   };
   for (;;) {
+    if (count >= static_cast<std::size_t>(max_fields))
+      fail("more than " + std::to_string(max_fields) + " fields in one line: this does not look like a demonstration CSV file");
     if (fields->size() <= count) fields->emplace_back();
     std::string& field = (*fields)[count];
     field.clear();
@@ -200,7 +203,7 @@ ParsedFile ParseFile(std::string_view text, const std::string& file, const CsvRe
   }
   if (!have_header) throw InputError(file, 0, 0, "empty file: expected a header row naming the columns (e.g. t,x,y,z)");
   const long header_line = lines.line_number();
-  SplitFields(line, file, header_line, &fields);
+  SplitFields(line, file, header_line, options.max_columns, &fields);
   const std::vector<std::string> header = fields;
   const int columns = static_cast<int>(header.size());
 
@@ -308,7 +311,7 @@ ParsedFile ParseFile(std::string_view text, const std::string& file, const CsvRe
   while (lines.Next(&line)) {
     if (IsSkippable(line)) continue;
     const long ln = lines.line_number();
-    SplitFields(line, file, ln, &fields);
+    SplitFields(line, file, ln, options.max_columns, &fields);
     const int n = static_cast<int>(fields.size());
     if (n != columns)
       throw InputError(file, ln, (n < columns ? n : columns) + 1,
@@ -372,7 +375,7 @@ std::vector<std::string> HeaderOf(std::string_view text, const std::string& file
   std::vector<std::string> fields;
   while (lines.Next(&line)) {
     if (IsSkippable(line)) continue;
-    SplitFields(line, file, lines.line_number(), &fields);
+    SplitFields(line, file, lines.line_number(), CsvReadOptions{}.max_columns, &fields);
     return fields;
   }
   return {};

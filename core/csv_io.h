@@ -39,6 +39,7 @@ struct CsvReadOptions {
   int min_samples = 2;                        // fewest samples one demo may have
   std::size_t max_file_bytes = 256u << 20;    // refuse larger files (256 MiB)
   std::size_t max_line_bytes = 1u << 20;      // refuse longer lines (1 MiB): a sign of a non-CSV file
+  int max_columns = 10000;                    // refuse lines with more fields (memory stays bounded)
 };
 
 // where a demonstration came from, for messages

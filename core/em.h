@@ -74,8 +74,9 @@ struct LogLikelihood {
 // fails with an InputError suggesting a larger reg or fewer components.
 EmResult FitGaussianMixture(const Eigen::Ref<const Eigen::MatrixXd>& data, const EmOptions& options);
 
-// total and mean log-likelihood of data (N x D) under a mixture (the trainee score)
-LogLikelihood EvaluateLogLikelihood(const GaussianMixture& model, const Eigen::Ref<const Eigen::MatrixXd>& data);
+// total and mean log-likelihood of data (N x D) under a mixture (the trainee score); `struct`
+// because hmm.h's function LogLikelihood() hides the type in a file that includes hmm.h first
+struct LogLikelihood EvaluateLogLikelihood(const GaussianMixture& model, const Eigen::Ref<const Eigen::MatrixXd>& data);
 // log p(x_n) of each point                                                              (N)
 Eigen::VectorXd PointLogLikelihoods(const GaussianMixture& model, const Eigen::Ref<const Eigen::MatrixXd>& data);
 // responsibilities p(k | x_n), rows sum to 1                                            (N x K)

@@ -26,8 +26,8 @@ namespace hst::core {
 struct ModelLimits {
   int max_components = 10000;            // K
   int max_dimensions = 512;              // D
-  long max_numbers = 50'000'000;         // K * D * D
-  std::size_t max_file_bytes = 256u << 20;
+  long max_numbers = 2'000'000;          // K * D * D (a 3-D skill with K = 20 has 320)
+  std::size_t max_file_bytes = 32u << 20;  // checked before reading: the parsed tree takes ~10x the text
   double weight_sum_tolerance = 1e-6;    // |sum of weights - 1|
   double symmetry_tolerance = 1e-9;      // |S_ij - S_ji| relative to the largest |S_ij|
 };

@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "core/atomic_file.h"
+#include "core/confined_path.h"
 #include "core/csv_io.h"
 #include "core/error.h"
 #include "core/json_detail.h"
@@ -31,8 +32,8 @@ void MakeFolder(const std::string& path) {
 }
 
 // the parsed document of a small JSON file of ours: an object with the expected kind and version
-Json ReadDocument(const std::string& path, const char* kind, const JsonReader& r) {
-  const Json doc = r.Parse(ReadFileLimited(path, kMaxJsonBytes));
+Json ParseDocument(std::string_view text, const char* kind, const JsonReader& r) {
+  const Json doc = r.Parse(text);
   r.Object(doc, "");
   const long version = r.Integer(r.Member(doc, "schema_version", ""), "schema_version", 1, 1000000);
   if (version > kSchemaVersion)
@@ -119,6 +120,16 @@ std::optional<double> ReadOptionalNumber(const JsonReader& r, const Json& doc, c
   return r.Number(*v, key);
 }
 
+// the text of a document; a string that is not UTF-8 (a device string or notes from the command
+// line) is an InputError, not nlohmann's type_error
+std::string Dump(const Json& doc, const char* what) {
+  try {
+    return doc.dump(1) + "\n";
+  } catch (const Json::type_error&) {
+    throw InputError(std::string("cannot store the ") + what + ": a text in it is not valid UTF-8");
+  }
+}
+
 // "trial_007" for index 6 (1-based in file names, as people count trials)
 std::string TrialStem(int index) {
   char stem[32];
@@ -131,14 +142,23 @@ std::string TrialStem(int index) {
 
 TraineeStore::TraineeStore(std::string root) : root_(std::move(root)) {}
 
+// every path below is checked to stay in the workspace (core/confined_path.h)
 std::string TraineeStore::TraineeDir(const std::string& name) const {
   ValidateName(name, "trainee");
-  return Join(Join(root_, "trainees"), name);
+  return ConfinedPath(root_, Join(Join(root_, "trainees"), name));
 }
 
 std::string TraineeStore::SessionDir(const std::string& trainee, const std::string& id) const {
   ValidateName(id, "session");
-  return Join(Join(TraineeDir(trainee), "sessions"), id);
+  return ConfinedPath(root_, Join(SessionsDir(trainee), id));
+}
+
+std::string TraineeStore::SessionsDir(const std::string& trainee) const {
+  return ConfinedPath(root_, Join(TraineeDir(trainee), "sessions"));
+}
+
+std::string TraineeStore::File(const std::string& dir, const std::string& name) const {
+  return ConfinedPath(root_, Join(dir, name));
 }
 
 std::vector<std::string> TraineeStore::TraineeNames(std::vector<std::string>* problems) const {
@@ -162,30 +182,20 @@ std::vector<std::string> TraineeStore::TraineeNames(std::vector<std::string>* pr
 
 bool TraineeStore::HasTrainee(const std::string& name) const {
   std::error_code ec;
-  return fs::exists(fs::path(TraineeDir(name)) / "profile.json", ec);
+  return fs::exists(File(TraineeDir(name), "profile.json"), ec);
 }
 
 TraineeProfile TraineeStore::CreateTrainee(const std::string& name, const std::string& notes) {
   if (HasTrainee(name)) throw InputError("trainee '" + name + "' already exists in " + Join(root_, "trainees"));
   TraineeProfile p{name, UtcNow(), notes};
-  const std::string dir = TraineeDir(name);
-  MakeFolder(Join(dir, "sessions"));
-  const Json doc = {{"schema_version", kSchemaVersion}, {"kind", "trainee"}, {"name", p.name},
-                    {"created_utc", p.created_utc},     {"notes", p.notes}};
-  WriteFileAtomic(Join(dir, "profile.json"), doc.dump(1) + "\n");
+  MakeFolder(SessionsDir(name));
+  WriteFileAtomic(File(TraineeDir(name), "profile.json"), TraineeProfileToJson(p));
   return p;
 }
 
 TraineeProfile TraineeStore::LoadTrainee(const std::string& name) const {
-  const std::string path = Join(TraineeDir(name), "profile.json");
-  const JsonReader r{path};
-  const Json doc = ReadDocument(path, "trainee", r);
-  TraineeProfile p;
-  p.name = r.String(r.Member(doc, "name", ""), "name");
-  if (p.name != name) r.Fail("name", "is '" + p.name + "' but the folder is '" + name + "'");
-  if (const Json* v = r.Optional(doc, "created_utc")) p.created_utc = r.String(*v, "created_utc");
-  if (const Json* v = r.Optional(doc, "notes")) p.notes = r.String(*v, "notes");
-  return p;
+  const std::string path = File(TraineeDir(name), "profile.json");
+  return ParseTraineeProfile(ReadFileLimited(path, kMaxJsonBytes), path, name);
 }
 
 TraineeProfile TraineeStore::EnsureTrainee(const std::string& name) {
@@ -193,24 +203,12 @@ TraineeProfile TraineeStore::EnsureTrainee(const std::string& name) {
 }
 
 void TraineeStore::WriteSessionFile(const SessionRecord& s) const {
-  const Json doc = {{"schema_version", kSchemaVersion}, {"kind", "trainee-session"}, {"id", s.id},
-                    {"trainee", s.trainee},            {"started_utc", s.started_utc}, {"complete", s.complete},
-                    {"plan", PlanToJson(s.plan)}};
-  WriteFileAtomic(Join(SessionDir(s.trainee, s.id), "session.json"), doc.dump(1) + "\n");
+  WriteFileAtomic(File(SessionDir(s.trainee, s.id), "session.json"), SessionRecordToJson(s));
 }
 
 SessionRecord TraineeStore::ReadSessionFile(const std::string& trainee, const std::string& id) const {
-  const std::string path = Join(SessionDir(trainee, id), "session.json");
-  const JsonReader r{path};
-  const Json doc = ReadDocument(path, "trainee-session", r);
-  SessionRecord s;
-  s.id = r.String(r.Member(doc, "id", ""), "id");
-  if (s.id != id) r.Fail("id", "is '" + s.id + "' but the folder is '" + id + "'");
-  s.trainee = trainee;
-  if (const Json* v = r.Optional(doc, "started_utc")) s.started_utc = r.String(*v, "started_utc");
-  s.complete = r.Boolean(r.Member(doc, "complete", ""), "complete");
-  s.plan = PlanFromJson(r, r.Member(doc, "plan", ""));
-  return s;
+  const std::string path = File(SessionDir(trainee, id), "session.json");
+  return ParseSessionRecord(ReadFileLimited(path, kMaxJsonBytes), path, trainee, id);
 }
 
 SessionRecord TraineeStore::CreateSession(const std::string& trainee, const SessionPlan& plan, const SkillModel& model) {
@@ -220,7 +218,7 @@ SessionRecord TraineeStore::CreateSession(const std::string& trainee, const Sess
   // the next free number: one more than the highest taken, so a deleted session never recurs
   int number = 1;
   std::error_code ec;
-  const fs::path sessions = fs::path(TraineeDir(trainee)) / "sessions";
+  const fs::path sessions = SessionsDir(trainee);
   if (fs::is_directory(sessions, ec)) {
     for (const auto& entry : fs::directory_iterator(sessions, ec)) {
       const std::string name = entry.path().filename().string();
@@ -236,9 +234,10 @@ SessionRecord TraineeStore::CreateSession(const std::string& trainee, const Sess
   s.trainee = trainee;
   s.plan = plan;
   s.started_utc = UtcNow();
+  const std::string session_json = SessionRecordToJson(s);  // a text that cannot be stored fails before any file
   MakeFolder(SessionDir(trainee, s.id));
-  SaveSkillModel(Join(SessionDir(trainee, s.id), "model.json"), model);
-  WriteSessionFile(s);
+  SaveSkillModel(File(SessionDir(trainee, s.id), "model.json"), model);
+  WriteFileAtomic(File(SessionDir(trainee, s.id), "session.json"), session_json);
   return s;
 }
 
@@ -254,7 +253,7 @@ SessionRecord TraineeStore::LoadSession(const std::string& trainee, const std::s
   std::sort(files.begin(), files.end());
   for (const fs::path& f : files) {
     try {
-      TrialRecord t = ParseTrialRecord(ReadFileLimited(f.string(), kMaxJsonBytes), f.string());
+      TrialRecord t = ParseTrialRecord(ReadFileLimited(File(dir, f.filename().string()), kMaxJsonBytes), f.string());
       if (f.stem().string() != TrialStem(t.index))
         throw InputError(f.string() + ": index: is " + std::to_string(t.index) + " but the file name says otherwise");
       if (t.index >= s.plan.trials)
@@ -270,12 +269,12 @@ SessionRecord TraineeStore::LoadSession(const std::string& trainee, const std::s
 }
 
 SkillModel TraineeStore::LoadSessionModel(const std::string& trainee, const std::string& id) const {
-  return LoadSkillModel(Join(SessionDir(trainee, id), "model.json"));
+  return LoadSkillModel(File(SessionDir(trainee, id), "model.json"));
 }
 
 std::vector<SessionSummary> TraineeStore::ListSessions(const std::string& trainee, std::vector<std::string>* problems) const {
   std::vector<SessionSummary> list;
-  const fs::path sessions = fs::path(TraineeDir(trainee)) / "sessions";
+  const fs::path sessions = SessionsDir(trainee);
   std::error_code ec;
   if (!fs::is_directory(sessions, ec)) return list;
   std::vector<std::string> ids;
@@ -318,10 +317,10 @@ TrialRecord TraineeStore::AppendTrial(const std::string& trainee, const std::str
   set.demos.push_back(trajectory);
   CsvWriteOptions csv;
   csv.demo_column = false;
-  WriteDemoSetCsv(Join(dir, stem + ".csv"), set, csv);
+  WriteDemoSetCsv(File(dir, stem + ".csv"), set, csv);
   record.samples = trajectory.samples();
   record.samples_file = stem + ".csv";
-  WriteFileAtomic(Join(dir, stem + ".json"), TrialRecordToJson(record));
+  WriteFileAtomic(File(dir, stem + ".json"), TrialRecordToJson(record));
   return record;
 }
 
@@ -331,7 +330,7 @@ Demonstration TraineeStore::LoadTrialTrajectory(const std::string& trainee, cons
   CsvReadOptions options;
   options.input_column = "t";
   options.channels = {"x", "y", "z"};
-  const DemoSet set = ReadDemoSet(Join(SessionDir(trainee, id), trial.samples_file), options);
+  const DemoSet set = ReadDemoSet(File(SessionDir(trainee, id), trial.samples_file), options);
   return set.demos.front();
 }
 
@@ -362,7 +361,46 @@ std::string TrialRecordToJson(const TrialRecord& t) {
                     {"guidance_error_m", OptionalNumber(t.guidance_error_m)},
                     {"samples", t.samples},
                     {"samples_file", t.samples_file}};
-  return doc.dump(1) + "\n";
+  return Dump(doc, "trial record");
+}
+
+std::string TraineeProfileToJson(const TraineeProfile& p) {
+  const Json doc = {{"schema_version", kSchemaVersion}, {"kind", "trainee"}, {"name", p.name},
+                    {"created_utc", p.created_utc},     {"notes", p.notes}};
+  return Dump(doc, "trainee profile");
+}
+
+TraineeProfile ParseTraineeProfile(std::string_view json_text, const std::string& source_name,
+                                   const std::string& folder_name) {
+  const JsonReader r{source_name};
+  const Json doc = ParseDocument(json_text, "trainee", r);
+  TraineeProfile p;
+  p.name = r.String(r.Member(doc, "name", ""), "name");
+  if (p.name != folder_name) r.Fail("name", "is '" + p.name + "' but the folder is '" + folder_name + "'");
+  if (const Json* v = r.Optional(doc, "created_utc")) p.created_utc = r.String(*v, "created_utc");
+  if (const Json* v = r.Optional(doc, "notes")) p.notes = r.String(*v, "notes");
+  return p;
+}
+
+std::string SessionRecordToJson(const SessionRecord& s) {
+  const Json doc = {{"schema_version", kSchemaVersion}, {"kind", "trainee-session"}, {"id", s.id},
+                    {"trainee", s.trainee},            {"started_utc", s.started_utc}, {"complete", s.complete},
+                    {"plan", PlanToJson(s.plan)}};
+  return Dump(doc, "session");
+}
+
+SessionRecord ParseSessionRecord(std::string_view json_text, const std::string& source_name, const std::string& trainee,
+                                 const std::string& folder_id) {
+  const JsonReader r{source_name};
+  const Json doc = ParseDocument(json_text, "trainee-session", r);
+  SessionRecord s;
+  s.id = r.String(r.Member(doc, "id", ""), "id");
+  if (s.id != folder_id) r.Fail("id", "is '" + s.id + "' but the folder is '" + folder_id + "'");
+  s.trainee = trainee;
+  if (const Json* v = r.Optional(doc, "started_utc")) s.started_utc = r.String(*v, "started_utc");
+  s.complete = r.Boolean(r.Member(doc, "complete", ""), "complete");
+  s.plan = PlanFromJson(r, r.Member(doc, "plan", ""));
+  return s;
 }
 
 TrialRecord ParseTrialRecord(const std::string& json_text, const std::string& source_name) {

@@ -12,10 +12,12 @@
 // session whose trials fall short of the plan can be resumed. Session ids are
 // NNNN-<skill>-<phase>-<condition>, numbered per trainee. A file that cannot be read (hostile,
 // corrupt, from a newer version) is an InputError naming the file (and line for JSON syntax);
-// listings report such sessions and trials in `problems` and skip them instead of failing.
+// listings report such sessions and trials in `problems` and skip them instead of failing. No
+// path is used that leads out of the workspace through a symbolic link (core/confined_path.h).
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/demo_set.h"
@@ -79,13 +81,24 @@ class TraineeStore {
   std::string SessionDir(const std::string& trainee, const std::string& id) const;
 
  private:
+  std::string SessionsDir(const std::string& trainee) const;
+  // dir/name when it stays in the workspace (core/confined_path.h), else InputError
+  std::string File(const std::string& dir, const std::string& name) const;
   void WriteSessionFile(const SessionRecord& session) const;
   SessionRecord ReadSessionFile(const std::string& trainee, const std::string& id) const;
 
   std::string root_;
 };
 
-// JSON text of a trial record and the parse back (source_name is used in messages)
+// The files' JSON text and the parse back (source_name is used in messages). A profile must name
+// the folder it is in (folder_name), a session its folder's id; a session's trials are separate
+// files (trial_NNN.json), not part of SessionRecordToJson.
+std::string TraineeProfileToJson(const TraineeProfile& profile);
+TraineeProfile ParseTraineeProfile(std::string_view json_text, const std::string& source_name,
+                                   const std::string& folder_name);
+std::string SessionRecordToJson(const SessionRecord& session);
+SessionRecord ParseSessionRecord(std::string_view json_text, const std::string& source_name, const std::string& trainee,
+                                 const std::string& folder_id);
 std::string TrialRecordToJson(const TrialRecord& trial);
 TrialRecord ParseTrialRecord(const std::string& json_text, const std::string& source_name);
 

@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "core/atomic_file.h"
+#include "core/confined_path.h"
 #include "core/csv_io.h"
 #include "core/error.h"
 #include "core/model_io.h"
@@ -19,8 +20,39 @@ namespace {
 constexpr std::size_t kMaxNameLength = 64;
 constexpr std::size_t kMaxNotesBytes = 1u << 20;
 
-bool NameCharacter(char c) {
-  return std::isalnum(static_cast<unsigned char>(c)) || c == ' ' || c == '.' || c == '_' || c == '-';
+// ASCII only, whatever the locale: std::isalnum would accept 0xE9 under Latin-1, and a name must
+// mean the same file on every machine the workspace is copied to
+bool AsciiAlnum(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'); }
+
+bool NameCharacter(char c) { return AsciiAlnum(c) || c == ' ' || c == '.' || c == '_' || c == '-'; }
+
+// CON, PRN, AUX, NUL, COM1..9, LPT1..9, alone or before an extension: device names on Windows,
+// where a workspace copied there could not hold such a folder or file
+bool WindowsDeviceName(std::string_view name) {
+  std::string base(name.substr(0, name.find('.')));
+  while (!base.empty() && base.back() == ' ') base.pop_back();
+  for (char& c : base)
+    if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
+  if (base == "CON" || base == "PRN" || base == "AUX" || base == "NUL") return true;
+  return base.size() == 4 && (base.rfind("COM", 0) == 0 || base.rfind("LPT", 0) == 0) && base[3] >= '1' && base[3] <= '9';
+}
+
+// a name as it can be shown in a message: at most 64 characters, other than printable ASCII as \xNN
+std::string Shown(std::string_view name) {
+  std::string out;
+  for (std::size_t i = 0; i < name.size() && i < kMaxNameLength; ++i) {
+    const auto c = static_cast<unsigned char>(name[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  if (name.size() > kMaxNameLength) out += "...";
+  return out;
 }
 
 // the folders of `dir` whose names are valid, sorted; missing dir = none
@@ -35,15 +67,19 @@ std::vector<std::string> ValidSubfolders(const fs::path& dir) {
   return names;
 }
 
-// the .csv stems of `dir` with valid names, sorted by byte order
-std::vector<std::string> CsvStems(const fs::path& dir) {
+// the .csv stems of `dir` with valid names, sorted by byte order; files with invalid names are
+// added to *skipped (when given) with the reason
+std::vector<std::string> CsvStems(const fs::path& dir, std::vector<std::string>* skipped = nullptr) {
   std::vector<std::string> names;
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const fs::path& p = it->path();
     if (p.extension() != ".csv" || !it->is_regular_file(ec)) continue;
     const std::string stem = p.stem().string();
-    if (!NameProblem(stem)) names.push_back(stem);
+    const auto problem = NameProblem(stem);
+    if (!problem) names.push_back(stem);
+    else if (stem.front() == '.') continue;  // hidden files (editors', other systems') are not demos
+    else if (skipped) skipped->push_back("skipped " + (dir / Shown(p.filename().string())).string() + ": not a valid demo name: " + *problem);
   }
   std::sort(names.begin(), names.end());
   return names;
@@ -78,17 +114,20 @@ std::optional<std::string> NameProblem(std::string_view name) {
   if (name.empty()) return "it is empty";
   if (name.size() > kMaxNameLength) return "it is longer than 64 characters";
   for (char c : name) {
-    if (c == '/' || c == '\\') return "it may not contain '/' or '\\'";
+    if (c == '/' || c == '\\') return "it may not contain '/' or '\\' (a name is one folder or file, not a path)";
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return "it may not contain control characters";
+    if (static_cast<unsigned char>(c) >= 0x80) return "use ASCII letters, digits, space, '.', '_' or '-' only";
     if (!NameCharacter(c)) return "use letters, digits, space, '.', '_' or '-' only";
   }
-  if (!std::isalnum(static_cast<unsigned char>(name.front()))) return "it must start with a letter or digit";
+  if (!AsciiAlnum(name.front())) return "it must start with a letter or digit";
   if (name.back() == ' ' || name.back() == '.') return "it may not end with a space or '.'";
+  if (WindowsDeviceName(name)) return "it is a reserved device name on Windows (CON, PRN, AUX, NUL, COM1..9, LPT1..9)";
   return std::nullopt;
 }
 
 void ValidateName(std::string_view name, std::string_view what) {
   if (const auto problem = NameProblem(name))
-    throw InputError(std::string(what) + " name \"" + std::string(name) + "\": " + *problem);
+    throw InputError(std::string(what) + " name \"" + Shown(name) + "\": " + *problem);
 }
 
 Workspace::Workspace(std::string root) : root_(std::move(root)) {}
@@ -100,6 +139,10 @@ WorkspaceInit Workspace::Initialise(const std::string& assets_dir) const {
   init.created = !fs::exists(root, ec);
   const bool first_start = !fs::exists(skills, ec);
   for (const fs::path& dir : {root, skills, root / "trainees"}) {
+    if (!LeadsInside(root_, dir.string())) {
+      init.problems.push_back(dir.string() + ": leads outside the workspace through a symbolic link; not used");
+      return init;
+    }
     fs::create_directories(dir, ec);
     if (ec) {
       init.problems.push_back(dir.string() + ": cannot create the folder: " + ec.message());
@@ -123,19 +166,22 @@ WorkspaceInit Workspace::Initialise(const std::string& assets_dir) const {
   return init;
 }
 
+// every path below is checked to stay in the workspace (core/confined_path.h)
 std::string Workspace::SkillDir(std::string_view skill) const {
   ValidateName(skill, "skill");
-  return (fs::path(root_) / "skills" / std::string(skill)).string();
+  return ConfinedPath(root_, (fs::path(root_) / "skills" / std::string(skill)).string());
 }
 
-std::string Workspace::DemosDir(std::string_view skill) const { return SkillDir(skill) + "/demos"; }
-std::string Workspace::ModelPath(std::string_view skill) const { return SkillDir(skill) + "/model.json"; }
-std::string Workspace::NotesPath(std::string_view skill) const { return SkillDir(skill) + "/notes.txt"; }
+std::string Workspace::DemosDir(std::string_view skill) const { return ConfinedPath(root_, SkillDir(skill) + "/demos"); }
+std::string Workspace::ModelPath(std::string_view skill) const { return ConfinedPath(root_, SkillDir(skill) + "/model.json"); }
+std::string Workspace::NotesPath(std::string_view skill) const { return ConfinedPath(root_, SkillDir(skill) + "/notes.txt"); }
 
 std::string Workspace::TraineeDir(std::string_view trainee) const {
   ValidateName(trainee, "trainee");
-  return (fs::path(root_) / "trainees" / std::string(trainee)).string();
+  return ConfinedPath(root_, (fs::path(root_) / "trainees" / std::string(trainee)).string());
 }
+
+std::string Workspace::Inside(const fs::path& path) const { return ConfinedPath(root_, path.string()); }
 
 std::vector<std::string> Workspace::SkillNames() const { return ValidSubfolders(fs::path(root_) / "skills"); }
 std::vector<std::string> Workspace::TraineeNames() const { return ValidSubfolders(fs::path(root_) / "trainees"); }
@@ -172,10 +218,16 @@ SkillContents Workspace::LoadSkill(std::string_view skill) const {
   out.name = std::string(skill);
   out.demos.input_name = "t";
   out.demos.channels = {"x", "y", "z"};
-  for (const std::string& stem : CsvStems(dir / "demos")) {
+  // a link leading out of the workspace costs that file (or folder), not the whole skill
+  std::vector<std::string> stems;
+  if (LeadsInside(root_, (dir / "demos").string()))
+    stems = CsvStems(dir / "demos", &out.problems);
+  else
+    out.problems.push_back((dir / "demos").string() + ": leads outside the workspace through a symbolic link; no demos read");
+  for (const std::string& stem : stems) {
     const std::string path = (dir / "demos" / (stem + ".csv")).string();
     try {
-      Demonstration demo = LoadDemoFile(path);
+      Demonstration demo = LoadDemoFile(Inside(path));
       const int T = demo.samples();
       out.files.push_back({stem, path, T, demo.input(T - 1) - demo.input(0)});
       out.demos.demos.push_back(std::move(demo));
@@ -183,18 +235,18 @@ SkillContents Workspace::LoadSkill(std::string_view skill) const {
       out.problems.push_back(std::string("skipped ") + e.what());
     }
   }
-  const std::string model = ModelPath(skill);
+  const std::string model = (dir / "model.json").string();
   if (fs::exists(model, ec)) {
     try {
-      out.model = LoadSkillModel(model);
+      out.model = LoadSkillModel(Inside(model));
     } catch (const InputError& e) {
       out.problems.push_back(std::string("model not loaded: ") + e.what());
     }
   }
-  const std::string notes = NotesPath(skill);
+  const std::string notes = (dir / "notes.txt").string();
   if (fs::exists(notes, ec)) {
     try {
-      out.notes = ReadFileLimited(notes, kMaxNotesBytes);
+      out.notes = ReadFileLimited(Inside(notes), kMaxNotesBytes);
     } catch (const InputError& e) {
       out.problems.push_back(std::string("notes not loaded: ") + e.what());
     }
@@ -206,8 +258,8 @@ std::string Workspace::NextDemoPath(std::string_view skill) const {
   const fs::path dir = SkillDir(skill);
   int highest = 0;
   for (const fs::path& sub : {dir / "demos", dir / "trash"})
-    for (const std::string& stem : CsvStems(sub)) highest = std::max(highest, DemoNumber(stem));
-  CreateFolder(dir / "demos");
+    for (const std::string& stem : CsvStems(Inside(sub))) highest = std::max(highest, DemoNumber(stem));
+  CreateFolder(Inside(dir / "demos"));
   std::string number = std::to_string(highest + 1);
   if (number.size() < 2) number.insert(0, "0");
   return (dir / "demos" / ("demo_" + number + ".csv")).string();
@@ -216,21 +268,21 @@ std::string Workspace::NextDemoPath(std::string_view skill) const {
 std::string Workspace::DiscardDemo(std::string_view skill, std::string_view demo) const {
   ValidateName(demo, "demo");
   const fs::path dir = SkillDir(skill);
-  const fs::path from = dir / "demos" / (std::string(demo) + ".csv");
+  const fs::path from = Inside(dir / "demos" / (std::string(demo) + ".csv"));
   std::error_code ec;
   if (!fs::exists(from, ec)) throw InputError(from.string(), 0, 0, "no such demonstration");
-  CreateFolder(dir / "trash");
+  CreateFolder(Inside(dir / "trash"));
   // never overwrite an earlier discarded file of the same name
   fs::path to = dir / "trash" / (std::string(demo) + ".csv");
   for (int i = 2; fs::exists(to, ec); ++i) to = dir / "trash" / (std::string(demo) + "~" + std::to_string(i) + ".csv");
-  MoveFile(from, to);
+  MoveFile(from, Inside(to));
   return to.string();
 }
 
 void Workspace::RestoreDemo(std::string_view skill, std::string_view demo) const {
   ValidateName(demo, "demo");
   const fs::path dir = SkillDir(skill);
-  const fs::path to = dir / "demos" / (std::string(demo) + ".csv");
+  const fs::path to = Inside(dir / "demos" / (std::string(demo) + ".csv"));
   std::error_code ec;
   if (fs::exists(to, ec)) throw InputError(to.string(), 0, 0, "exists already; rename it first");
   // the newest discard of that name: demo~N with the highest N, else demo
@@ -241,13 +293,13 @@ void Workspace::RestoreDemo(std::string_view skill, std::string_view demo) const
     if (!fs::exists(next, ec)) break;
     from = next;
   }
-  MoveFile(from, to);
+  MoveFile(Inside(from), to);
 }
 
 std::vector<std::string> Workspace::DiscardedDemos(std::string_view skill) const {
   std::vector<std::string> names;
   std::error_code ec;
-  const fs::path dir = fs::path(SkillDir(skill)) / "trash";
+  const fs::path dir = Inside(fs::path(SkillDir(skill)) / "trash");
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     if (it->path().extension() != ".csv") continue;
     std::string stem = it->path().stem().string();
@@ -261,8 +313,8 @@ std::vector<std::string> Workspace::DiscardedDemos(std::string_view skill) const
 void Workspace::RenameDemo(std::string_view skill, std::string_view demo, std::string_view new_name) const {
   ValidateName(demo, "demo");
   ValidateName(new_name, "demo");
-  const fs::path dir = fs::path(SkillDir(skill)) / "demos";
-  const fs::path from = dir / (std::string(demo) + ".csv"), to = dir / (std::string(new_name) + ".csv");
+  const fs::path dir = DemosDir(skill);
+  const fs::path from = Inside(dir / (std::string(demo) + ".csv")), to = Inside(dir / (std::string(new_name) + ".csv"));
   std::error_code ec;
   if (!fs::exists(from, ec)) throw InputError(from.string(), 0, 0, "no such demonstration");
   if (fs::exists(to, ec)) throw InputError(to.string(), 0, 0, "a demonstration of that name exists already");

@@ -8,11 +8,14 @@
 //   <root>/trainees/<trainee>/               the trainee's sessions (trainee mode)
 //
 // Names of skills, trainees and demos are validated before any path is built from them, so a
-// hostile name cannot escape the workspace. Every write is atomic (core/atomic_file.h). Loading
+// hostile name cannot escape the workspace, and every path is checked not to lead out of it
+// through a symbolic link (core/confined_path.h): such a skill, demo or model is refused with an
+// InputError (or reported in SkillContents::problems) and nothing outside is read or written. Every write is atomic (core/atomic_file.h). Loading
 // a skill never fails because of one bad file: corrupt demos or a corrupt model are reported in
 // SkillContents::problems (file, line, what) and skipped.
 #pragma once
 
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -99,6 +102,9 @@ class Workspace {
   void SaveNotes(std::string_view skill, std::string_view notes) const;
 
  private:
+  // `path` when it stays in the workspace (core/confined_path.h), else InputError
+  std::string Inside(const std::filesystem::path& path) const;
+
   std::string root_;
 };
 

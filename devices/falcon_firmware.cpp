@@ -1,5 +1,7 @@
 #include "devices/falcon_firmware.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -154,25 +156,32 @@ bool ReadFirmwareFile(const std::string& path, std::vector<std::uint8_t>* image,
     *error = "no firmware file given";
     return false;
   }
+  const auto too_large = [&](const std::string& size) {
+    *error = "firmware file '" + path + "' is " + size +
+             "; Falcon firmware images are 7-9 KB (e.g. nvent_firmware.bin, 8492 bytes): is this the right file?";
+    return false;
+  };
+  // the size before reading, so a wrong path (a disk image, /dev/zero) is never read into memory
+  struct stat info {};
+  if (::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode) && static_cast<std::size_t>(info.st_size) > kMaxFirmwareBytes)
+    return too_large(std::to_string(info.st_size) + " bytes");
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     *error = "cannot open firmware file '" + path + "': " + std::strerror(errno);
     return false;
   }
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::uint8_t> bytes(kMaxFirmwareBytes + 1);
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   if (in.bad()) {
     *error = "cannot read firmware file '" + path + "'";
     return false;
   }
+  bytes.resize(static_cast<std::size_t>(in.gcount()));
   if (bytes.empty()) {
     *error = "firmware file '" + path + "' is empty";
     return false;
   }
-  if (bytes.size() > kMaxFirmwareBytes) {
-    *error = "firmware file '" + path + "' is " + std::to_string(bytes.size()) +
-             " bytes; Falcon firmware images are 7-9 KB (e.g. nvent_firmware.bin, 8492 bytes): is this the right file?";
-    return false;
-  }
+  if (bytes.size() > kMaxFirmwareBytes) return too_large("larger than " + std::to_string(kMaxFirmwareBytes) + " bytes");
   *image = std::move(bytes);
   return true;
 }

@@ -46,8 +46,9 @@ std::optional<Key> ParseKey(std::string_view name) {
   const std::string s = Lower(name);
   if (s.size() == 1 && std::isalnum(static_cast<unsigned char>(s[0])))
     return static_cast<Key>(std::toupper(static_cast<unsigned char>(s[0])));
-  if (s.size() >= 2 && s[0] == 'f' && std::all_of(s.begin() + 1, s.end(), ::isdigit)) {
-    const int n = std::stoi(s.substr(1));
+  // F1..F12: one or two digits (std::stoi threw on "f99999999999", found by fuzzing)
+  if ((s.size() == 2 || s.size() == 3) && s[0] == 'f' && std::all_of(s.begin() + 1, s.end(), ::isdigit)) {
+    const int n = s.size() == 2 ? s[1] - '0' : (s[1] - '0') * 10 + (s[2] - '0');
     if (n >= 1 && n <= 12) return static_cast<Key>(static_cast<int>(Key::kF1) + n - 1);
   }
   if (s == "esc") return Key::kEscape;

@@ -89,7 +89,9 @@ void RunTrain(const TrainArgs& a) {
   plan.schedule.kind = core::ParseScheduleKind(a.schedule);
   plan.schedule.gain = a.gain;
   plan.schedule.fading = {a.gain, a.fade_to, a.trials};
+  // both names before anything is created from either
   core::ValidateName(a.trainee, "trainee");
+  core::ValidateName(a.skill, "skill");
 
   core::TraineeStore store(a.workspace);
   store.EnsureTrainee(a.trainee);
@@ -107,14 +109,15 @@ void RunTrain(const TrainArgs& a) {
     const core::LocatedSkill skill = core::LocateSkill(a.workspace, a.skill, std::string(HST_ASSETS_DIR) + "/skills");
     model = skill.model;
     note = skill.note;
-    session = store.CreateSession(a.trainee, plan, model);
   }
-  for (const std::string& p : session.problems) std::fprintf(stderr, "warning: %s\n", p.c_str());
 
   dev::DeviceFactoryOptions factory;
   factory.assets_dir = HST_ASSETS_DIR;
   factory.seed = a.seed;
+  // the device string is checked before a new session is stored, so a typo leaves no empty session behind
   std::unique_ptr<dev::HapticDevice> device = dev::MakeDevice(plan.device, factory);
+  if (resumable.empty()) session = store.CreateSession(a.trainee, plan, model);
+  for (const std::string& p : session.problems) std::fprintf(stderr, "warning: %s\n", p.c_str());
   std::string error;
   if (!device->Open(&error)) throw std::runtime_error("cannot open device '" + plan.device + "': " + error);
 

@@ -28,6 +28,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   core::CsvReadOptions options;
   options.max_line_bytes = 4096;  // small limits, so the fuzzer reaches them
   options.max_file_bytes = 1u << 16;
+  options.max_columns = 64;
   core::DemoSet set;
   try {
     set = core::ParseDemoSetCsv(fuzz::AsText(data, size), fuzz::kSourceName, options);

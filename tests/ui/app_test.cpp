@@ -285,6 +285,11 @@ TEST(Keys, ChordsRoundTripThroughTheirNames) {
   EXPECT_EQ(ParseChord("ctrl+q"), (Chord{Key::kQ, true}));
   EXPECT_FALSE(ParseChord("hyper+q"));
   EXPECT_FALSE(ParseChord("F13"));
+  // found by the ui_script fuzzer: a function key number beyond int threw std::out_of_range
+  EXPECT_FALSE(ParseChord("F0033333003333"));
+  EXPECT_FALSE(ParseChord("ctrl+F99999999999999999999"));
+  EXPECT_FALSE(ParseChord("F0"));
+  EXPECT_EQ(ParseChord("F12"), (Chord{Key::kF12}));
 }
 
 }  // namespace
