@@ -56,9 +56,8 @@ class HostileCli : public CliTest {
 
 bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
-const std::vector<std::string> kHostileNames = {
-    "../x", "../../outside", "a/b", "..", ".", "/tmp/absolute", "", std::string(65, 'n'), "caf\xc3\xa9", "\xff\xfe",
-    "a\x01" "b", "new\nline", "CON", "nul.txt", "-dash", "trail."};
+// a sample of each kind (tests/core/hostile_files_test.cpp runs the whole list through the APIs)
+const std::vector<std::string> kHostileNames = {"../x", "../../outside", "a/b", "..", "/tmp/absolute", "\xff\xfe", "CON", "-dash"};
 
 TEST_F(HostileCli, HostileTraineeAndSkillNamesExitWithBadInputAndCreateNothing) {
   for (const std::string& name : kHostileNames) {
@@ -73,6 +72,10 @@ TEST_F(HostileCli, HostileTraineeAndSkillNamesExitWithBadInputAndCreateNothing) 
     EXPECT_EQ(run.exit_code, 3) << run.err;
     EXPECT_TRUE(Contains(run.err, "trainee name")) << run.err;
   }
+  // an empty name is a usage error (exit 2): CLI11 treats "--trainee=" as a missing value
+  const CliRun empty = Train("", "pull-left-right-forward");
+  EXPECT_EQ(empty.exit_code, 2) << empty.err;
+  EXPECT_TRUE(Contains(empty.err, "required")) << empty.err;
   // not even "ann", whose skill names were all bad, was created
   EXPECT_EQ(WorkspaceEntries(), (std::vector<std::string>{"skills", "trainees"}));
   EXPECT_FALSE(fs::exists(dir_ / "x"));
