@@ -188,8 +188,9 @@ bool TraineeStore::HasTrainee(const std::string& name) const {
 TraineeProfile TraineeStore::CreateTrainee(const std::string& name, const std::string& notes) {
   if (HasTrainee(name)) throw InputError("trainee '" + name + "' already exists in " + Join(root_, "trainees"));
   TraineeProfile p{name, UtcNow(), notes};
+  const std::string profile_json = TraineeProfileToJson(p);  // a text that cannot be stored fails before any folder
   MakeFolder(SessionsDir(name));
-  WriteFileAtomic(File(TraineeDir(name), "profile.json"), TraineeProfileToJson(p));
+  WriteFileAtomic(File(TraineeDir(name), "profile.json"), profile_json);
   return p;
 }
 

@@ -185,6 +185,17 @@ TEST_F(HostileFilesTest, DemoFilesWithHostileNamesAreReportedNotRead) {
   EXPECT_TRUE(Contains(c.problems[0] + c.problems[1], "d\\xff\\x01mo.csv"));
 }
 
+TEST_F(HostileFilesTest, TextThatIsNotUtf8IsRefusedBeforeAnythingIsStored) {
+  TraineeStore store(Root());
+  EXPECT_TRUE(Contains(Rejection([&] { store.CreateTrainee("ann", "notes \xff\xfe"); }), "not valid UTF-8"));
+  EXPECT_FALSE(fs::exists(At("trainees/ann")));
+  store.CreateTrainee("ann");
+  SessionPlan plan = Plan("s");
+  plan.device = "sim:\xc3(";
+  EXPECT_TRUE(Contains(Rejection([&] { store.CreateSession("ann", plan, TinyModel()); }), "not valid UTF-8"));
+  EXPECT_TRUE(fs::is_empty(At("trainees/ann/sessions"))) << "no half-made session folder";
+}
+
 //---------------- symbolic links ----------------
 
 TEST_F(HostileFilesTest, ASkillFolderLinkedOutsideIsNeitherReadNorWritten) {
