@@ -27,6 +27,12 @@ if(TARGET hst_devices)
   # tests that run real threads (servo thread, recorder writer, SPSC exchange): the tsan preset
   # runs the tests labelled `threads` (and `ui`, below)
   hst_add_test_program(hst_threads_tests DIR threads LIBS hst_devices LABELS threads)
+  # crash consistency (random SIGKILLs of a recording, saving, training process) and disk-full /
+  # read-only folders; they run the CLI, so it is built first
+  hst_add_test_program(hst_crash_tests DIR crash LIBS hst_devices nlohmann_json::nlohmann_json LABELS crash)
+  if(TARGET hst_crash_tests)
+    add_dependencies(hst_crash_tests skilltrainer-cli)
+  endif()
 endif()
 # the hand-spinning experiment on MuJoCo; the rendering tests make their own OSMesa context
 if(TARGET hst_spin)
@@ -53,11 +59,18 @@ target_compile_definitions(hst_screens_tests PRIVATE
   HST_APP_PATH="$<TARGET_FILE:skilltrainer>"
   HST_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
 hst_target_defaults(hst_screens_tests)
-add_dependencies(hst_screens_tests skilltrainer skilltrainer-cli)
+# RenderFigure under a window's context (GLFW + libGL), run under Xvfb by screens/window_figure_test.cpp
+add_executable(hst_window_figure screens/window_figure_main.cpp)
+target_include_directories(hst_window_figure PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(hst_window_figure PRIVATE hst_ui glfw OpenGL::GL)
+hst_target_defaults(hst_window_figure)
+target_compile_definitions(hst_screens_tests PRIVATE HST_WINDOW_FIGURE_PATH="$<TARGET_FILE:hst_window_figure>")
+add_dependencies(hst_screens_tests skilltrainer skilltrainer-cli hst_window_figure)
 # Mesa's own leaks under ASan are suppressed by the ci test preset (tests/lsan.supp)
 gtest_discover_tests(hst_screens_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS screens)
 
-hst_add_test_program(hst_cli_tests DIR cli LIBS hst_core nlohmann_json::nlohmann_json LABELS cli)
+# stb decodes the PNGs the CLI writes (study figures)
+hst_add_test_program(hst_cli_tests DIR cli LIBS hst_core nlohmann_json::nlohmann_json ${HST_STB_LIBRARY} LABELS cli)
 
 if(HST_BUILD_BENCHMARKS)
   add_subdirectory(bench)
