@@ -102,6 +102,7 @@ void ServoLoop::AttachRecorder(Recorder* recorder) {
 void ServoLoop::Step(double dt_s) {
   HST_ASSERT(!running() && "Step is for virtual time; the loop is running in real time");
   HST_ASSERT(dt_s > 0 && "Step needs a positive dt");
+  stepped_since_stop_ = true;
   const double t_s = ticked_ ? t_s_ + dt_s : dt_s;
   // lateness against a deadline one period after the previous tick
   const double lateness_s = std::max(0.0, dt_s - config_.period_s);
@@ -164,7 +165,13 @@ bool ServoLoop::Start(std::string* error, std::string* warning) {
 }
 
 void ServoLoop::Stop() {
-  if (!thread_.joinable()) return;
+  if (!thread_.joinable()) {
+    // virtual time: the last tick's force would otherwise stay on the motors after the loop ends
+    // (once: a loop stopped earlier must not zero a device another loop drives now)
+    if (stepped_since_stop_) device_.WriteForce(Eigen::Vector3d::Zero());
+    stepped_since_stop_ = false;
+    return;
+  }
   stop_requested_.store(true, std::memory_order_release);
   thread_.join();
   running_.store(false, std::memory_order_release);

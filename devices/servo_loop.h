@@ -77,7 +77,8 @@ class ServoLoop {
   // start the servo thread; false with *error set when the thread cannot start. When SCHED_FIFO
   // or mlockall is refused the loop still runs and *warning (also printed once to stderr) says so
   bool Start(std::string* error, std::string* warning = nullptr);
-  // stop the thread (zero force is written on the way out); safe to call twice
+  // stop the thread (zero force is written on the way out); safe to call twice. In virtual time
+  // it writes zero force after the last Step, so ending a loop never leaves a force on the device
   void Stop();
   bool running() const { return running_.load(std::memory_order_acquire); }
   bool realtime_scheduling() const { return realtime_.load(std::memory_order_acquire); }
@@ -143,6 +144,7 @@ class ServoLoop {
   core::GuidancePhase last_phase_ = core::GuidancePhase::kIdle;
   double t_s_ = 0.0;                     // loop time of the last tick
   bool ticked_ = false;
+  bool stepped_since_stop_ = false;        // virtual time: Stop owes the device a zero force
   std::uint64_t tick_ = 0;
 
   // real-time thread

@@ -60,6 +60,23 @@ TEST(ServoLoop, RampsTheForceInOverHalfASecond) {
   }
 }
 
+TEST(ServoLoop, StoppingAVirtualTimeLoopLeavesNoForceOnTheDevice) {
+  SimulatedFalcon falcon;
+  ASSERT_TRUE(falcon.Open(nullptr));
+  TestEffect push(Eigen::Vector3d(0, 0, 10.0));
+  {
+    ServoLoop loop(falcon, Config());
+    loop.AddEffect(&push);
+    loop.StepFor(0.7);
+    ASSERT_NEAR(falcon.motor_force_D_N().norm(), 4.0, 1e-9) << "the push should be on, past its ramp";
+    loop.Stop();
+    EXPECT_EQ(falcon.motor_force_D_N(), Eigen::Vector3d::Zero()) << "Stop left the last force on";
+    falcon.WriteForce(Eigen::Vector3d(0, 0, 1.0));  // someone else drives the device now
+  }
+  // the destructor's Stop after an explicit one must not zero a device another loop drives now
+  EXPECT_EQ(falcon.motor_force_D_N(), Eigen::Vector3d(0, 0, 1.0));
+}
+
 TEST(ServoLoop, ResumeAfterDisableRampsAgain) {
   SimulatedFalcon falcon;
   ASSERT_TRUE(falcon.Open(nullptr));
