@@ -20,7 +20,8 @@ hst_target_defaults(hst_fuzz_parsers)
 # enum); the Falcon packet decoder and its FTDI framing are compiled in alone (no libusb, no servo
 # loop)
 set(hst_fuzz_sources_ui_script ${PROJECT_SOURCE_DIR}/ui/ui_script_parse.cpp ${PROJECT_SOURCE_DIR}/ui/app_state.cpp
-  ${PROJECT_SOURCE_DIR}/ui/keys.cpp ${PROJECT_SOURCE_DIR}/ui/teacher_state.cpp ${PROJECT_SOURCE_DIR}/ui/spin_state.cpp)
+  ${PROJECT_SOURCE_DIR}/ui/keys.cpp ${PROJECT_SOURCE_DIR}/ui/teacher_state.cpp ${PROJECT_SOURCE_DIR}/ui/spin_state.cpp
+  ${PROJECT_SOURCE_DIR}/ui/trainee_state.cpp)
 set(hst_fuzz_libs_ui_script hst_fuzz_parsers hst::imgui)
 set(hst_fuzz_sources_falcon_packet ${PROJECT_SOURCE_DIR}/devices/falcon_packet.cpp
   ${PROJECT_SOURCE_DIR}/devices/ftdi_setup.cpp ${PROJECT_SOURCE_DIR}/devices/usb_transport.cpp)
