@@ -9,6 +9,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/printable_text.h"
 
 namespace hst::core {
 
@@ -34,23 +35,7 @@ std::string Lower(std::string_view s) {
 }
 
 // a cell's text made safe to print: at most 40 characters, control and non-ASCII bytes escaped
-std::string Shown(std::string_view s) {
-  std::string out;
-  const std::size_t limit = 40;
-  for (std::size_t i = 0; i < s.size() && i < limit; ++i) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      static const char* hex = "0123456789abcdef";
-      out += "\\x";
-      out += hex[c >> 4];
-      out += hex[c & 15];
-    }
-  }
-  if (s.size() > limit) out += "...";
-  return "'" + out + "'";
-}
+std::string Shown(std::string_view s) { return "'" + PrintableText(s, 40) + "'"; }
 
 std::string JoinNames(const std::vector<std::string>& names) {
   std::string out;

@@ -10,6 +10,7 @@
 #include "core/csv_io.h"
 #include "core/error.h"
 #include "core/model_io.h"
+#include "core/printable_text.h"
 
 namespace hst::core {
 
@@ -38,22 +39,7 @@ bool WindowsDeviceName(std::string_view name) {
 }
 
 // a name as it can be shown in a message: at most 64 characters, other than printable ASCII as \xNN
-std::string Shown(std::string_view name) {
-  std::string out;
-  for (std::size_t i = 0; i < name.size() && i < kMaxNameLength; ++i) {
-    const auto c = static_cast<unsigned char>(name[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      static const char* hex = "0123456789abcdef";
-      out += "\\x";
-      out += hex[c >> 4];
-      out += hex[c & 15];
-    }
-  }
-  if (name.size() > kMaxNameLength) out += "...";
-  return out;
-}
+std::string Shown(std::string_view name) { return PrintableText(name, kMaxNameLength); }
 
 // the folders of `dir` whose names are valid, sorted; missing dir = none
 std::vector<std::string> ValidSubfolders(const fs::path& dir) {
