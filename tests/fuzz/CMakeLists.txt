@@ -7,7 +7,7 @@
 # minutes instead of a clang + ASan build of the whole core. A parser that starts calling another
 # core file fails to link, naming the symbol: add that file here.
 set(hst_fuzz_core_sources atomic_file confined_path csv_io error gaussian gesture guidance hmm hmm_io json_detail
-  model_io pid preprocess reference_trajectory trainee_session trainee_store workspace)
+  model_io pid preprocess printable_text reference_trajectory trainee_session trainee_store workspace)
 list(TRANSFORM hst_fuzz_core_sources PREPEND ${PROJECT_SOURCE_DIR}/core/)
 list(TRANSFORM hst_fuzz_core_sources APPEND .cpp)
 add_library(hst_fuzz_parsers STATIC ${hst_fuzz_core_sources})
