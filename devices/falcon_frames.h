@@ -11,10 +11,11 @@
 //     p_D = R (p_N - c_N)        f_D = R f_N        R: (x_N, y_N, z_N) -> (z_N, x_N, y_N)
 //     p_N = R^T p_D + c_N        f_N = R^T f_D      (a rotation: det R = +1)
 //
-// The centre c_N = (0, 0, 0.120) m is our choice, not libnifalcon's: HAPI subtracts 0.150 and
-// the old CHAI3D/Dimple port 0.100. libnifalcon's own cube demo spans z 0.095..0.155 and asks
-// the user to pull the grip out past z = 0.170; the +-40 mm cube around z = 0.120 lies wholly
-// within the legs' reach with well-conditioned Jacobians, around 0.150 only 78 % of it does.
+// The centre c_N = (0, 0, 0.120) m is our choice, not libnifalcon's: its getWorkspaceOrigin()
+// and HAPI say 0.150, the old CHAI3D/Dimple port 0.100. libnifalcon's own cube demo spans z
+// 0.095..0.155 and asks the user to pull the grip out past z = 0.170. With libnifalcon's geometry
+// the +-40 mm cube around z = 0.120 lies wholly within the legs' reach with condition numbers of
+// J at most 10; around 0.150 only 80 % of it does (tests/devices/falcon_kinematics_test.cpp).
 // Axis directions come from the Dimple port's remapping: confirm them with `falcon bringup`,
 // whose per-axis force check says which way the grip should move.
 #pragma once

@@ -1,7 +1,13 @@
 // Kinematics of the Novint Falcon, a 3-leg delta (R.E. Stamper's parallel manipulator), in
 // libnifalcon's device frame N (see devices/falcon_frames.h for N versus the project frame D).
 //
-// Model (derived here from the geometry; constants from libnifalcon's FalconGeometry.h).
+// Model (derived here from the geometry). Constants: libnifalcon's include/falcon/core/
+// FalconGeometry.h as it has stood since its commit 935a31e (2009-09-18) and still stands at
+// f7c727a (2019). Until its commit 5ca9c0b (2009-06) c, r, s were 0.014, 0.037233758,
+// -0.027330909; this file had copied those, which put every position 1.2 to 3.3 mm off.
+// tests/devices/falcon_nifalcon_reference_test.cpp compares IK, FK and the Jacobian with numbers
+// computed by libnifalcon's own code.
+//
 // Leg i is described in its own frame (u, v, w), obtained from N by a rotation phi_i about z
 // and a shift (r, s):  u = cos(phi) x + sin(phi) y - r,  v = -sin(phi) x + cos(phi) y - s,  w = z.
 // Its motor turns the thigh (length a) by theta1 in the u-w plane; the shin is a parallelogram
@@ -16,7 +22,9 @@
 // The motor angles theta1 are the only sensed joints; FK inverts theta1(p) by Newton's method.
 //
 // Jacobians: G = d theta1 / d p (rad per m), analytic: row i is
-//     (c2 s3, c3, s2 s3) / (a s3 sin(theta2 - theta1))  in leg coordinates, rotated back to N.
+//     (c2 s3, c3, s2 s3) / (a s3 sin(theta2 - theta1))  in leg coordinates, rotated back to N
+// (the row orthogonal to d p / d theta2 and d p / d theta3). libnifalcon's jacobian() has s2 s2
+// in the w entry, which is not the derivative of its own IK; the x and y entries agree with it.
 // J = dp / d theta1 = G^-1 (m per rad). By virtual work tau . d theta = F . dp, the motor
 // torques for a grip force F are tau = J^T F.
 #pragma once
@@ -31,12 +39,12 @@ namespace hst::dev {
 struct FalconGeometry {
   double a = 0.060;                          // thigh length, m
   double b = 0.1025;                         // shin parallelogram side, m
-  double c = 0.014;                          // shin joint to grip centre, u component, m
+  double c = 0.01443;                        // shin joint to grip centre, u component, m
   double d = 0.01125;                        // shin to grip joint offset, m
   double e = 0.01125;                        // thigh to shin joint offset, m
   double f = -0.025;                         // shin joint to grip centre, v component, m
-  double r = 0.037233758;                    // frame origin to leg base, u component, m
-  double s = -0.027330909;                   // frame origin to leg base, v component, m
+  double r = 0.0400;                         // frame origin to leg base, u component, m
+  double s = -0.02309;                       // frame origin to leg base, v component, m
   std::array<double, 3> phi_rad = {          // leg directions about z: 90, -30, -150 deg + 15 deg
       1.5707963267948966 + 0.2617993877991494,
       -0.5235987755982988 + 0.2617993877991494,
@@ -44,7 +52,7 @@ struct FalconGeometry {
 };
 
 // encoder model: 320-slot wheel, quadrature (x4), 14.25 mm motor shaft on a 110 mm arm drum;
-// count 0 is 35 deg of arm angle
+// count 0 is 35 deg of arm angle (libnifalcon's FalconGeometry.h and getTheta in FalconKinematic.h)
 struct FalconEncoderModel {
   double counts_per_rev_motor = 1280.0;      // 320 slots x 4
   double shaft_diameter_m = 0.01425;

@@ -185,6 +185,52 @@ TEST(FalconCli, NifalconFrameIsTheLibrarysOwn) {
   EXPECT_EQ(RunCli("falcon ik --position 0,0,0 --frame chai").code, 3);
 }
 
+TEST(FalconCli, NifalconFrameReproducesLibnifalconsNumbers) {
+  // reference numbers computed by libnifalcon f7c727a's own kinematics code (IK, getTheta, and
+  // Newton on its IK for FK; see tests/devices/falcon_nifalcon_reference_test.cpp for how)
+  const Result centre = RunCli("falcon ik --position 0,0,0.12 --frame nifalcon --json");
+  ASSERT_EQ(centre.code, 0) << centre.err;
+  const auto c = centre.json();
+  EXPECT_EQ(c["encoders"], nlohmann::json({-304, -304, -304}));
+  for (const auto& arm : c["arms"]) {
+    EXPECT_NEAR(arm["theta1"].get<double>(), 0.4174482307, 1e-8);
+    EXPECT_NEAR(arm["theta2"].get<double>(), 2.2697699334, 1e-8);
+    EXPECT_NEAR(arm["theta3"].get<double>(), 1.5894315517, 1e-8);
+  }
+  // the project frame's origin is the same point
+  EXPECT_EQ(RunCli("falcon ik --position 0,0,0 --json").json()["encoders"], c["encoders"]);
+
+  const Result off = RunCli("falcon ik --position 0.02,-0.015,0.135 --frame nifalcon --json");
+  ASSERT_EQ(off.code, 0) << off.err;
+  const auto o = off.json();
+  EXPECT_EQ(o["encoders"], nlohmann::json({379, -299, 132}));
+  // d theta1 / d position: central differences of libnifalcon's IK
+  const double G[3][3] = {{5.75038802, -10.35295045, 12.17957717},
+                          {-7.88226909, 0.20842977, 14.82798858},
+                          {9.93888629, 4.54867127, 13.15810860}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(o["joint_jacobian"][i][j].get<double>(), G[i][j], 2e-6) << i << "," << j;
+
+  const Result fk = RunCli("falcon fk --encoders 379,-299,132 --frame nifalcon --json");
+  ASSERT_EQ(fk.code, 0) << fk.err;
+  const auto k = fk.json();
+  EXPECT_TRUE(k["converged"].get<bool>());
+  EXPECT_NEAR(k["position"][0].get<double>(), 0.020024145195, 1e-8);
+  EXPECT_NEAR(k["position"][1].get<double>(), -0.014998099540, 1e-8);
+  EXPECT_NEAR(k["position"][2].get<double>(), 0.135002461528, 1e-8);
+  // the same counts in the project frame: x toward the user is z_N - 0.120
+  const auto d = RunCli("falcon fk --encoders 379,-299,132 --json").json();
+  EXPECT_NEAR(d["position"][0].get<double>(), 0.015002461528, 1e-8);
+  EXPECT_NEAR(d["position"][1].get<double>(), 0.020024145195, 1e-8);
+  EXPECT_NEAR(d["position"][2].get<double>(), -0.014998099540, 1e-8);
+
+  // 1 N up at the centre: tau = G^-T F with G the central differences of libnifalcon's IK
+  const auto t = RunCli("falcon torque --position 0,0,0 --force 0,0,1 --json").json();
+  const double tau[3] = {-0.0571887016, 0.0137740678, 0.0434146337};
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(t["torques"][i].get<double>(), tau[i], 1e-8) << i;
+  EXPECT_EQ(t["commands"], nlohmann::json({572, -138, -434}));
+}
+
 TEST(FalconCli, UnreachableAndNonConvergingInputsAreBadInput) {
   const Result ik = RunCli("falcon ik --position 0,0,0.3 --json");
   EXPECT_EQ(ik.code, 3);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <Eigen/SVD>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -40,6 +41,32 @@ TEST(FalconKinematics, EveryPointOfTheWorkspaceBoxIsReachable) {
   for (const Eigen::Vector3d& p : WorkspaceGrid(21)) {
     EXPECT_TRUE(FalconInverseKinematics(p).reachable) << p.transpose();
   }
+}
+
+TEST(FalconKinematics, TheCentreIsWhereTheWholeBoxIsReachableAndWellConditioned) {
+  // c_N = 0.120 is our choice (devices/falcon_frames.h): about it the box is reachable with a
+  // well-conditioned J; about libnifalcon's getWorkspaceOrigin() z = 0.150 a fifth of it is not
+  const auto box_about = [](double z_m, double* worst_condition) {
+    int reachable = 0, total = 0;
+    *worst_condition = 0.0;
+    for (const Eigen::Vector3d& p : WorkspaceGrid(21)) {
+      ++total;
+      Eigen::Matrix3d J;
+      if (!FalconJacobian(p + Eigen::Vector3d(0, 0, z_m - kFalconWorkspaceCentre_N_m.z()), &J)) continue;
+      ++reachable;
+      const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3d>(J).singularValues();
+      *worst_condition = std::max(*worst_condition, sv[0] / sv[2]);
+    }
+    return static_cast<double>(reachable) / total;
+  };
+  double condition_centre = 0.0, condition_150 = 0.0;
+  const double at_centre = box_about(kFalconWorkspaceCentre_N_m.z(), &condition_centre);
+  const double at_150 = box_about(0.150, &condition_150);
+  std::cout << "[ figures  ] +-40 mm box about z_N = 0.120: " << 100 * at_centre << " % reachable, worst cond(J) "
+            << condition_centre << "; about 0.150: " << 100 * at_150 << " %\n";
+  EXPECT_EQ(at_centre, 1.0);
+  EXPECT_LE(condition_centre, 10.0);
+  EXPECT_LT(at_150, 0.85);
 }
 
 TEST(FalconKinematics, IkSatisfiesEveryLegChain) {
